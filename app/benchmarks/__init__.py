@@ -1,0 +1,11 @@
+"""Benchmarks behind ``laughlab bench``: one module per area, each with ``run(quick) -> dict``.
+
+Each module returns a flat mapping of benchmark key → number (medians unless the key says
+otherwise). Keys are fixed by the issues that define them (``analysis_10k_s``, ``vad_frame_us``,
+...); see ``laughlab bench --help``.
+"""
+
+from __future__ import annotations
+
+BENCHMARK_MODULES = ("corpus", "synthesis", "render", "experiment", "analysis")
+"""Modules of :mod:`app.benchmarks`, run in this order; missing ones are skipped."""

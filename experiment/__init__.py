@@ -1,0 +1,1 @@
+"""Study configuration, counterbalancing, the session state machine, VAD, audio I/O, storage."""
