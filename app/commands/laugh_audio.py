@@ -1,0 +1,42 @@
+"""``laughlab laugh-audio INPUT --out OUT.wav``: a laugh request rendered by the laughter voice."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from app.errors import CommandError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "laugh-audio",
+        help="synthesize the sound of a laugh request",
+        description=(
+            "Renders a laugh request (.TextGrid, .lab, Greta folder or .json) with laughlab's "
+            "parametric laughter voice and writes a 16-bit WAV file."
+        ),
+    )
+    parser.add_argument("input", type=Path, help="laugh request: .TextGrid, .lab, .json or folder")
+    parser.add_argument("--out", type=Path, required=True, help="output .wav file")
+    parser.add_argument("--wav", type=Path, help="recording whose prosody (Praat) drives the voice")
+    parser.add_argument("--intensity", type=float, help="override the request's intensity (0-1)")
+    parser.add_argument("--sample-rate", type=int, default=44100, help="output rate (Hz)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the voice's noise sources")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from synthesis.audio import write_wav
+    from synthesis.io import read_request
+    from synthesis.voice import synthesize_laugh
+
+    if args.out.suffix.lower() != ".wav":
+        raise CommandError(f"{args.out}: --out must end in .wav (got {args.out.suffix!r})")
+    if not 8000 <= args.sample_rate <= 192000:
+        raise CommandError(f"--sample-rate={args.sample_rate} must be in 8000..192000")
+    request = read_request(args.input, wav=args.wav, intensity=args.intensity)
+    samples = synthesize_laugh(request, sample_rate=args.sample_rate, seed=args.seed)
+    write_wav(args.out, samples, args.sample_rate)
+    print(f"wrote {args.out} ({request.duration:.2f} s, {len(request.phonemes)} phonemes)")
+    return 0
