@@ -1,0 +1,79 @@
+"""The riddle study's design: conditions, factors, questionnaire items and Table 1's layout."""
+
+from __future__ import annotations
+
+from typing import Final, Literal
+
+CONDITIONS: Final = ("SS", "SL", "LS", "LL")
+"""The four within-subject conditions: agent Speaks or Listens, then Smiles or Laughs."""
+
+ROLE: Final = {"SS": "speaks", "SL": "speaks", "LS": "listens", "LL": "listens"}
+"""The agent's role in each condition (first letter)."""
+
+EXPRESSION: Final = {"SS": "smiles", "SL": "laughs", "LS": "smiles", "LL": "laughs"}
+"""The agent's expression in each condition (second letter)."""
+
+ITEMS: Final = (
+    "funny",
+    "understood",
+    "agent_liking",
+    "spontaneous",
+    "warm",
+    "amusing",
+    "stiff",
+    "boring",
+    "cold",
+)
+"""Questionnaire items, in questionnaire order."""
+
+ITEM_LABELS: Final = {
+    "funny": "Funny",
+    "understood": "Understood",
+    "agent_liking": "Agent riddle liking",
+    "spontaneous": "Spontaneous",
+    "warm": "Warm",
+    "amusing": "Amusing / amused",
+    "stiff": "Stiff",
+    "boring": "Boring / bored",
+    "cold": "Cold",
+}
+"""Human-readable item names for tables and plots (the listener wording in the second half)."""
+
+PAIRS: Final = (("SL", "SS"), ("LL", "LS"), ("SS", "LL"), ("SS", "LS"), ("SL", "LS"), ("SL", "LL"))
+"""The condition pairs (a, b) in the order of the paper's Table 1; differences are a − b."""
+
+TABLE1_COLUMNS: Final = ("agent_liking", "stiff", "warm", "boring", "amusing", "cold")
+"""The items the paper's Table 1 reports, in its column order."""
+
+REQUIRED_COLUMNS: Final = ("participant", "condition", "item", "rating")
+"""Columns every tidy responses table has."""
+
+OPTIONAL_COLUMNS: Final = ("order", "position", "role", "expression", "riddle", "rt_s", "answered_at")
+"""Columns a tidy responses table may have after the required ones."""
+
+RATING_MIN: Final = 1
+RATING_MAX: Final = 5
+
+PosthocMethod = Literal["tukey-mv", "tukey-pooled", "holm", "tukey-independent"]
+POSTHOC_METHODS: Final = ("tukey-mv", "tukey-pooled", "holm", "tukey-independent")
+"""Post-hoc methods for the condition pairs; ``tukey-mv`` is the default (see docs/analysis.md)."""
+
+POSTHOC_DESCRIPTIONS: Final = {
+    "tukey-mv": (
+        "paired differences, each pair with its own error term (t = mean(d) / (sd(d)/√n), "
+        "df = n − 1), Tukey-adjusted over the six pairs with the studentized range distribution "
+        "(emmeans model = \"multivariate\", the afex default)"
+    ),
+    "tukey-pooled": (
+        "the one-way repeated-measures ANOVA's error term for every pair "
+        "(t = diff / √(2·MS_error/n), df = (n − 1)(k − 1)), Tukey-adjusted over the six pairs "
+        "(emmeans model = \"univariate\"); not robust to violations of sphericity"
+    ),
+    "holm": "paired t-tests (df = n − 1), Holm-adjusted over the six pairs",
+    "tukey-independent": (
+        "Tukey HSD as if the four conditions were independent groups (R's TukeyHSD on "
+        "aov(rating ~ condition)); ignores the pairing, shown only for comparison with papers "
+        "that used it"
+    ),
+}
+"""One sentence per post-hoc method, for the report's method statement."""
