@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Literal
 
 from synthesis.errors import SynthesisError, SynthesisWarning
-from synthesis.io import json_request
+from synthesis.io import greta, htk, json_request, textgrid
 from synthesis.io._common import RequestParts, located
 from synthesis.model import MAX_REQUEST_SECONDS, LaughRequest, Prosody, fit_prosody
 
@@ -31,6 +31,8 @@ PROSODY_TOLERANCE = 0.5
 
 _READERS: dict[str, Callable[[Path], RequestParts]] = {
     ".json": json_request.read,
+    ".lab": htk.read,
+    ".textgrid": textgrid.read,
 }
 _FORMATS = ".TextGrid, .lab, .json or a Greta folder"
 
@@ -93,6 +95,8 @@ def write_request(
 ) -> None:
     """Write ``request`` in the format its path's suffix names (no suffix: a Greta folder).
 
+    ``.TextGrid`` files are Praat's long text form unless ``textgrid_format="short"``.
+
     Prosody is written where the format holds it (JSON, Greta); TextGrid and HTK hold segments
     only. Greta durations are whole 25 fps frames (see :mod:`synthesis.io.greta`).
 
@@ -105,6 +109,12 @@ def write_request(
     suffix = path.suffix.lower()
     if suffix == ".json":
         json_request.write(request, path)
+    elif suffix == ".lab":
+        htk.write(request, path)
+    elif suffix == ".textgrid":
+        textgrid.write(request, path, form=textgrid_format)
+    elif suffix == "" or path.is_dir():
+        greta.write(request, path)
     else:
         raise SynthesisError(
             f"{path}: unknown laugh request format (suffix {suffix!r}); expected {_FORMATS}"
@@ -112,6 +122,8 @@ def write_request(
 
 
 def _reader_for(path: Path) -> Callable[[Path], RequestParts]:
+    if path.is_dir():
+        return greta.read
     suffix = path.suffix.lower()
     if suffix in _READERS:
         return _READERS[suffix]
