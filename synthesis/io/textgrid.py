@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Literal
 
 from synthesis.errors import SynthesisError
-from synthesis.io._common import RequestParts, parse_number, quote, read_text
+from synthesis.io._common import RequestParts, located, parse_number, quote, read_text
 from synthesis.model import LaughRequest
 
 PHONE_TIER_NAMES = frozenset(
@@ -48,8 +48,24 @@ def read(path: Path) -> RequestParts:
     return parse(read_text(path))
 
 
+def read_intervals(path: Path) -> list[tuple[float, float, str]]:
+    """The phone tier's ``(start, end, label)`` intervals with labels as written in the file.
+
+    For corpora whose labels go through a label map before they become pseudo-phonemes;
+    errors are prefixed with ``path``.
+    """
+    with located(path):
+        return parse_intervals(read_text(path))
+
+
 def parse(text: str) -> RequestParts:
     """Parse the text of a TextGrid (long or short form)."""
+    intervals = parse_intervals(text)
+    return RequestParts(LaughRequest.from_intervals(intervals, tolerance=1e-6).phonemes)
+
+
+def parse_intervals(text: str) -> list[tuple[float, float, str]]:
+    """The raw intervals of the phone tier of a TextGrid's text."""
     tokens = _Tokens(text)
     file_type = tokens.string("the file type")
     if not file_type.startswith("ooTextFile"):
@@ -63,8 +79,7 @@ def parse(text: str) -> RequestParts:
         raise SynthesisError("the TextGrid has no tiers (<absent>)")
     tiers = [_tier(tokens, i + 1) for i in range(tokens.count("the number of tiers"))]
     tokens.finish()
-    intervals = _phone_tier(tiers)
-    return RequestParts(LaughRequest.from_intervals(intervals, tolerance=1e-6).phonemes)
+    return _phone_tier(tiers)
 
 
 def write(request: LaughRequest, path: Path, *, form: Literal["long", "short"] = "long") -> None:
