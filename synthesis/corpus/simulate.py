@@ -28,6 +28,7 @@ DEFAULT_SUBJECTS = 4
 MOTION_FPS = 25.0
 """The video rate of the paper's corpus (FaceTracker on 25 fps video)."""
 AUDIO_RATE = 16000
+ROOM_NOISE_RMS = 2e-4
 F0_MEAN_HZ = {"female": 420.0, "male": 280.0}
 """Mean laughter F0 by sex (Bachorowski, Smoski & Owren 2001)."""
 TRUTH = "truth.npz"
@@ -96,11 +97,14 @@ def render_episode(
     )
     voiced = LaughRequest(plan.phonemes, prosody=planned, intensity=plan.intensity)
     audio = synthesize_laugh(voiced, sample_rate=AUDIO_RATE, seed=plan.seed)
+    # A recording is never digitally silent: microphone and room noise, about -75 dBFS.
+    audio = audio + rng.normal(0.0, ROOM_NOISE_RMS, size=audio.size)
     measured, _ = fit_prosody(extract_prosody(audio, AUDIO_RATE), voiced.duration)
     request = LaughRequest(plan.phonemes, prosody=measured, intensity=plan.intensity)
     lips = lip_jaw_motion(rng, truth, request, measured, subject=plan.subject, fps=MOTION_FPS)
-    head = head_brow_motion(rng, truth, request, fps=MOTION_FPS)
-    values = np.hstack([lips, head])
+    head_brow = head_brow_motion(rng, truth, request, fps=MOTION_FPS)
+    # MOTION_CHANNELS order: lip/jaw, eyebrows, head (head_brow holds head first).
+    values = np.hstack([lips, head_brow[:, 3:], head_brow[:, :3]])
     track = Track.from_names(
         MOTION_FPS, MOTION_CHANNELS, [channel_unit(c) for c in MOTION_CHANNELS], values
     )
