@@ -147,7 +147,7 @@ def test_episode_with_unknown_subject_is_refused(small_corpus: Path) -> None:
     data = json.loads(path.read_text())
     data["episodes"][0]["subject"] = "S99"
     path.write_text(json.dumps(data))
-    with pytest.raises(SynthesisError, match="unknown subject.*S99"):
+    with pytest.raises(SynthesisError, match=r"unknown subject.*S99"):
         open_corpus(small_corpus)
 
 
