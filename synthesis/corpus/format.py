@@ -165,13 +165,15 @@ def _entry(data: object, subjects: set[str], path: Path) -> EpisodeEntry:
     if not isinstance(data, dict):
         raise _fail(path, f"an episode must be an object ({data!r})")
     keys = ("id", "subject", "audio", "segmentation", "motion")
-    values = [str(_require(data, key, str, path)) for key in keys]
-    if values[1] not in subjects:
-        raise _fail(path, f"episode {values[0]!r} names an unknown subject ({values[1]!r})")
+    episode, subject, audio, segmentation, motion = (
+        str(_require(data, key, str, path)) for key in keys
+    )
+    if subject not in subjects:
+        raise _fail(path, f"episode {episode!r} names an unknown subject ({subject!r})")
     intensity = data.get("intensity", 0.5)
     if not isinstance(intensity, int | float) or not 0 <= intensity <= 1:
-        raise _fail(path, f"episode {values[0]!r}: intensity must be in [0, 1] ({intensity!r})")
-    return EpisodeEntry(*values, intensity=float(intensity))
+        raise _fail(path, f"episode {episode!r}: intensity must be in [0, 1] ({intensity!r})")
+    return EpisodeEntry(episode, subject, audio, segmentation, motion, float(intensity))
 
 
 def load_episode(corpus: Corpus, entry: EpisodeEntry) -> Episode:
