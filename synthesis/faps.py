@@ -82,3 +82,51 @@ def channel_unit(name: str) -> str:
     if name in HEAD_CHANNELS or "." in name:
         return "rad"
     return FAPU[fap_number(name)]
+
+
+BODY_JOINTS: Final[tuple[str, ...]] = (
+    "vl2",
+    "vt10",
+    "vt6",
+    "vt3",
+    "vc4",
+    "skullbase",
+    "l_sternoclavicular",
+    "r_sternoclavicular",
+    "l_acromioclavicular",
+    "r_acromioclavicular",
+    "l_shoulder",
+    "r_shoulder",
+)
+"""H-Anim joints of the upper body that animations drive (``vc4`` stands for the neck).
+
+Each has three channels ``<joint>.pitch``, ``<joint>.yaw``, ``<joint>.roll`` in radians:
+pitch bends forward (positive, like a nod: the same sign as ``head_pitch``), yaw turns to the
+agent's left, roll tilts to the agent's left. For the clavicle joints (sterno- and
+acromioclavicular) roll raises the shoulder and yaw brings it forward.
+"""
+
+AXES: Final[tuple[str, ...]] = ("pitch", "yaw", "roll")
+
+TORSO_JOINTS: Final[tuple[str, ...]] = ("vl2", "vt10", "vt6", "vt3")
+"""Torso joints driven by the torso PD controller (the paper, section 4.3)."""
+
+SHOULDER_JOINTS: Final[tuple[str, ...]] = (
+    "l_sternoclavicular",
+    "r_sternoclavicular",
+    "l_acromioclavicular",
+    "r_acromioclavicular",
+)
+"""Shoulder joints driven by the shoulder PD controller."""
+
+
+def body_channels(joints: tuple[str, ...] = BODY_JOINTS) -> tuple[str, ...]:
+    """``<joint>.<axis>`` channel names for ``joints``, three per joint."""
+    return tuple(f"{joint}.{axis}" for joint in joints for axis in AXES)
+
+
+EYELID_CHANNELS: Final[tuple[str, ...]] = tuple(fap_name(n) for n in (19, 20, 21, 22))
+"""Eyelid closure FAPs (IRISD; 1024 closes the top lid fully onto the iris centre line)."""
+
+CHEEK_CHANNELS: Final[tuple[str, ...]] = (fap_name(41), fap_name(42))
+"""Cheek lift (ENS), the AU6 of Duchenne smiles and laughs."""
