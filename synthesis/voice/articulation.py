@@ -1,0 +1,194 @@
+"""How the laughter voice produces each pseudo-phoneme: its source and its vocal-tract filter.
+
+Each class gets a :class:`Articulation`: which sources it uses (glottal pulses, aspiration
+noise, a burst) and a formant set. Formant values are those of a mid-to-high adult voice
+(laughter is produced with a raised larynx and a wide-open mouth), so /a/-like calls have a high
+F1. Filters are cascades of second-order resonators (Klatt 1980), which give the natural relative
+formant amplitudes without a per-formant gain table.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Final, Literal
+
+import numpy as np
+from scipy import signal
+
+from synthesis.model import Phoneme
+from synthesis.phonemes import VOICED
+
+Burst = Literal["none", "click", "release"]
+
+
+@dataclass(frozen=True, slots=True)
+class Articulation:
+    """The voice's recipe for one pseudo-phoneme class.
+
+    Parameters
+    ----------
+    formants : tuple of (frequency, bandwidth) pairs, Hz
+        Resonances of the vocal tract, lowest first.
+    antiformant : (frequency, bandwidth) or None
+        A zero pair (nasal coupling); ``None`` for oral sounds.
+    voiced : bool
+        Whether the glottal source runs (on frames the prosody marks voiced).
+    noise : float
+        Aspiration noise level relative to the glottal source (1 = as loud); for unvoiced
+        classes the noise is the whole sound.
+    burst : {"none", "click", "release"}
+        A transient: a click in the segment's first third, or a plosive release near its end.
+    closing : float
+        Fraction of the glottal open phase spent closing: smaller is a sharper closure, hence a
+        brighter, more pressed voice.
+    jitter : float
+        Standard deviation of the cycle-to-cycle F0 perturbation (relative).
+    shimmer : float
+        Standard deviation of the cycle-to-cycle amplitude perturbation (relative).
+    highpass : float
+        Cut-off (Hz) of a high-pass in front of the resonators; 0 for none.
+    """
+
+    formants: tuple[tuple[float, float], ...]
+    antiformant: tuple[float, float] | None = None
+    voiced: bool = True
+    noise: float = 0.12
+    burst: Burst = "none"
+    closing: float = 0.18
+    jitter: float = 0.008
+    shimmer: float = 0.05
+    highpass: float = 0.0
+
+
+_UPPER: Final = ((3600.0, 250.0), (4600.0, 300.0))
+
+ARTICULATIONS: Final[dict[str, Articulation]] = {
+    "a": Articulation(((850.0, 110.0), (1300.0, 120.0), (2800.0, 170.0), *_UPPER)),
+    "e": Articulation(((560.0, 90.0), (1850.0, 130.0), (2700.0, 170.0), *_UPPER)),
+    "ic": Articulation(((340.0, 80.0), (2350.0, 140.0), (3000.0, 200.0), *_UPPER), noise=0.1),
+    "o": Articulation(((560.0, 100.0), (920.0, 110.0), (2650.0, 170.0), *_UPPER)),
+    "vowel": Articulation(((620.0, 100.0), (1500.0, 120.0), (2600.0, 170.0), *_UPPER)),
+    # A cackle is pressed and bright: a sharper glottal closure, less breath.
+    "cackle": Articulation(
+        ((780.0, 100.0), (1750.0, 120.0), (2900.0, 160.0), *_UPPER), noise=0.06, closing=0.12
+    ),
+    # A grunt is low, lax and rough: wide bandwidths, a smooth closure, strong perturbation.
+    "grunt": Articulation(
+        ((480.0, 160.0), (1250.0, 200.0), (2500.0, 300.0), *_UPPER),
+        noise=0.2,
+        closing=0.35,
+        jitter=0.02,
+        shimmer=0.15,
+    ),
+    # A nasal murmur: low F1, the oral cavity closed off by a zero near 1 kHz, damped highs.
+    "nasal": Articulation(
+        ((270.0, 90.0), (1150.0, 300.0), (2300.0, 400.0), (3400.0, 500.0)),
+        antiformant=(850.0, 200.0),
+        noise=0.08,
+        closing=0.3,
+    ),
+    "ne": Articulation(
+        ((270.0, 120.0), (1150.0, 300.0), (2300.0, 400.0)),
+        antiformant=(850.0, 200.0),
+        voiced=False,
+        noise=1.0,
+        highpass=200.0,
+    ),
+    # Inhaled air: turbulence at the glottis and the teeth, no low resonance, a hiss.
+    "inhalation": Articulation(
+        ((1700.0, 500.0), (3300.0, 700.0), (5200.0, 1100.0)),
+        voiced=False,
+        noise=1.0,
+        highpass=900.0,
+    ),
+    "click": Articulation(
+        ((2000.0, 600.0), (3800.0, 900.0)), voiced=False, noise=0.0, burst="click", highpass=1200.0
+    ),
+    "plosive": Articulation(
+        ((1500.0, 500.0), (3200.0, 800.0)),
+        voiced=False,
+        noise=0.0,
+        burst="release",
+        highpass=600.0,
+    ),
+}
+"""Recipes by pseudo-phoneme (``fricative`` uses the next call's vowel as an /h/, or
+``inhalation``; ``silence`` and ``glotstop`` make no sound)."""
+
+ASPIRATION_DAMPING: Final = 3.0
+"""Bandwidth factor of the tract for aspiration and whisper noise (glottis open)."""
+
+SILENT: Final[frozenset[str]] = frozenset({"silence", "glotstop"})
+"""Classes that produce no sound: a pause, or the closure of a glottal stop."""
+
+H_MAX_SECONDS: Final = 0.2
+"""A fricative shorter than this before a voiced call is its /h/ onset; longer ones (and any
+not followed by a call) are inhalations or exhalations with their own hiss."""
+
+
+def resonator_sos(frequency: float, bandwidth: float, sample_rate: float) -> np.ndarray:
+    """One second-order resonator with unit gain at 0 Hz, as a second-order section.
+
+    Returns
+    -------
+    sos : np.ndarray [shape=(1, 6)]
+    """
+    radius = math.exp(-math.pi * bandwidth / sample_rate)
+    angle = 2.0 * math.pi * frequency / sample_rate
+    a1, a2 = -2.0 * radius * math.cos(angle), radius * radius
+    return np.array([[1.0 + a1 + a2, 0.0, 0.0, 1.0, a1, a2]])
+
+
+def antiresonator_sos(frequency: float, bandwidth: float, sample_rate: float) -> np.ndarray:
+    """A zero pair with unit gain at 0 Hz (the inverse of :func:`resonator_sos`).
+
+    Returns
+    -------
+    sos : np.ndarray [shape=(1, 6)]
+    """
+    resonator = resonator_sos(frequency, bandwidth, sample_rate)[0]
+    gain = resonator[0]
+    return np.array([[1.0 / gain, resonator[4] / gain, resonator[5] / gain, 1.0, 0.0, 0.0]])
+
+
+def articulation_sos(
+    articulation: Articulation, sample_rate: float, *, damping: float = 1.0
+) -> np.ndarray:
+    """The vocal-tract filter of ``articulation`` at ``sample_rate``, normalised to unit power.
+
+    ``damping`` multiplies the formant bandwidths (an open glottis damps the tract).
+
+    Resonances at or above 0.45 of the sample rate are dropped (they would alias). The filter is
+    scaled so that white noise keeps its power: the loudness stage then only has to follow the
+    requested energy, not undo each class's own gain.
+
+    Returns
+    -------
+    sos : np.ndarray [shape=(S, 6)]
+    """
+    nyquist_guard = 0.45 * sample_rate
+    sections = [
+        resonator_sos(f, b * damping, sample_rate)
+        for f, b in articulation.formants
+        if f < nyquist_guard
+    ]
+    if articulation.antiformant is not None and articulation.antiformant[0] < nyquist_guard:
+        sections.append(antiresonator_sos(*articulation.antiformant, sample_rate))
+    if articulation.highpass > 0:
+        sections.append(
+            signal.butter(2, articulation.highpass, "highpass", fs=sample_rate, output="sos")
+        )
+    sos = np.vstack(sections)
+    impulse = np.zeros(int(0.05 * sample_rate))
+    impulse[0] = 1.0
+    response = signal.sosfilt(sos, impulse)
+    sos[0, :3] /= math.sqrt(float(np.sum(response**2)))
+    return sos
+
+
+def is_h(phonemes: Sequence[Phoneme], k: int) -> bool:
+    """Whether the fricative at ``k`` is the /h/ onset of a voiced call (see H_MAX_SECONDS)."""
+    following = phonemes[k + 1].label if k + 1 < len(phonemes) else None
+    return phonemes[k].duration < H_MAX_SECONDS and following in VOICED

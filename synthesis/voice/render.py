@@ -1,0 +1,275 @@
+"""Rendering a laugh request to samples: source, vocal tract, loudness, silences.
+
+The pipeline, all vectorised over the whole request:
+
+1. a *plan* gives every segment its source recipe and vocal-tract filter (an /h/ borrows the
+   filter of the call it introduces, a pause keeps the previous one so the tract rings out);
+2. two sources: glottal pulses (on voiced frames of voiced classes), and noise: breath
+   pulsed with the glottal flow, /h/ aspiration, whisper or hiss, bursts;
+3. each filter runs once over the stretch where it is used, its input weighted by a smoothed
+   mask, so formants glide over ~20 ms between classes instead of switching; noise sees the
+   wider formants of an open glottis;
+4. a gain follows the requested energy (frame RMS), measured where the sources are active;
+5. silent classes are gated to exact zeros once the tract has rung out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy import ndimage, signal
+
+from synthesis.errors import SynthesisError
+from synthesis.model import LaughRequest, Prosody
+from synthesis.voice.articulation import (
+    ARTICULATIONS,
+    ASPIRATION_DAMPING,
+    SILENT,
+    Articulation,
+    articulation_sos,
+    is_h,
+)
+from synthesis.voice.contour import natural_prosody
+from synthesis.voice.source import burst, glottal_source
+
+MIN_SAMPLE_RATE = 8000
+MAX_SAMPLE_RATE = 192000
+GLIDE_SECONDS = 0.02
+"""Time over which formants move from one class to the next (coarticulation)."""
+LOUDNESS_WINDOW_SECONDS = 0.02
+LOUDNESS_HOP_SECONDS = 0.005
+RING_OUT_SECONDS = 0.02
+"""How long the vocal tract may ring into a silence before the output is gated to zero."""
+PEAK_LIMIT = 0.99
+
+_QUIET = Articulation(formants=(), voiced=False, noise=0.0)
+
+
+@dataclass(frozen=True, slots=True)
+class _Plan:
+    """Per-segment recipes and filters, and the segment of each sample."""
+
+    articulations: tuple[Articulation, ...]
+    filters: tuple[str, ...]
+    silent: np.ndarray  # [shape=(K,)] bool
+    starts: np.ndarray  # [shape=(K + 1,)] sample index of each boundary
+    segment: np.ndarray  # [shape=(n,)] segment index of each sample
+
+
+def synthesize_laugh(
+    request: LaughRequest, *, sample_rate: int = 44100, seed: int = 0, f0_mean: float = 330.0
+) -> np.ndarray:
+    """The sound of a laugh request, from laughlab's parametric laughter voice.
+
+    Voiced calls come from a glottal source at the request's pitch through formant filters
+    chosen by class; fricatives are /h/ aspiration (before a call) or inhalation hiss; ``ne`` is
+    breathy nasal noise; clicks and plosives are bursts; glottal stops and silences are silent.
+    The loudness follows the request's energy as frame RMS (so Praat measures it back); without
+    prosody, :func:`~synthesis.voice.natural_prosody` supplies pitch and energy from the
+    request's intensity.
+
+    Parameters
+    ----------
+    request : LaughRequest
+    sample_rate : int
+        8000..192000 Hz.
+    seed : int
+        Seeds the noise, jitter and shimmer (and the natural contour): same seed, same samples.
+    f0_mean : float
+        Mean F0 (Hz) of the natural contour; unused when the request carries prosody.
+
+    Returns
+    -------
+    samples : np.ndarray [shape=(round(request.duration * sample_rate),)]
+        Mono float64 in [-1, 1]; sample 0 is the start of the first phoneme.
+    """
+    if isinstance(sample_rate, bool) or not isinstance(sample_rate, (int, np.integer)):
+        raise SynthesisError(f"sample_rate={sample_rate!r} must be an integer number of Hz")
+    if not MIN_SAMPLE_RATE <= sample_rate <= MAX_SAMPLE_RATE:
+        raise SynthesisError(
+            f"sample_rate={sample_rate!r} must be in {MIN_SAMPLE_RATE}..{MAX_SAMPLE_RATE} Hz"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+    prosody = request.prosody
+    if prosody is None:
+        prosody = natural_prosody(
+            request.phonemes, intensity=request.intensity, f0_mean=f0_mean, seed=int(seed)
+        )
+    n = round(request.duration * sample_rate)
+    plan = _plan(request, n, sample_rate)
+    # A stream of its own, so the voice's noise does not repeat the contour's draws.
+    rng = np.random.default_rng([int(seed), 1])
+    voiced, noise, activity = _excitation(plan, prosody, request.intensity, sample_rate, rng)
+    voice = _vocal_tract(voiced, noise, plan, sample_rate)
+    target = _frames_to_samples(prosody.energy, prosody.rate, n, sample_rate)
+    samples = _follow_energy(voice, activity, target, sample_rate) * _silence_gate(
+        plan, sample_rate
+    )
+    peak = float(np.max(np.abs(samples), initial=0.0))
+    if peak > PEAK_LIMIT:
+        samples *= PEAK_LIMIT / peak
+    return samples
+
+
+def _plan(request: LaughRequest, n: int, sample_rate: float) -> _Plan:
+    """Give each segment a source recipe and a vocal-tract filter name."""
+    phonemes = request.phonemes
+    articulations: list[Articulation] = []
+    filters: list[str | None] = []
+    for k, phoneme in enumerate(phonemes):
+        label = phoneme.label
+        if label in SILENT:
+            articulations.append(_QUIET)
+            filters.append(None)
+        elif label == "fricative" and is_h(phonemes, k):
+            # /h/ is the following vowel, voiceless: same tract, breath noise only.
+            following = phonemes[k + 1].label
+            articulations.append(replace(ARTICULATIONS[following], voiced=False, noise=1.0))
+            filters.append(following)
+        else:
+            key = "inhalation" if label == "fricative" else label
+            articulations.append(ARTICULATIONS[key])
+            filters.append(key)
+    named = [f for f in filters if f is not None] or ["vowel"]
+    # A silence keeps the tract of the sound before it (the first one, of the sound after).
+    previous = named[0]
+    for k, name in enumerate(filters):
+        previous = name if name is not None else previous
+        filters[k] = previous
+    starts = np.round(request.boundaries * sample_rate).astype(np.int64)
+    starts[-1] = n
+    segment = np.clip(np.searchsorted(starts, np.arange(n), side="right") - 1, 0, len(phonemes) - 1)
+    silent = np.array([p.label in SILENT for p in phonemes])
+    return _Plan(tuple(articulations), tuple(str(f) for f in filters), silent, starts, segment)
+
+
+def _excitation(
+    plan: _Plan, prosody: Prosody, intensity: float, sample_rate: float, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sources before the vocal tract: glottal pulses, noise, and where either is active."""
+    n = plan.segment.size
+    table = plan.articulations
+    per_segment = np.array(
+        [(a.voiced, a.noise, a.closing, a.jitter, a.shimmer) for a in table], dtype=np.float64
+    ).reshape(len(table), 5)[plan.segment]
+    voiced_class, noise_level, closing, jitter, shimmer = per_segment.T
+    f0, frame_voiced = _pitch_samples(prosody, n, sample_rate)
+    voicing = _smooth(voiced_class * frame_voiced, 0.003, sample_rate)
+    # Loud laughs are pressed (sharper closure), soft ones breathier.
+    closing = closing * (1.15 - 0.3 * intensity)
+    pulses, flow = glottal_source(
+        f0, sample_rate=sample_rate, closing=closing, jitter=jitter, shimmer=shimmer, rng=rng
+    )
+    breath = noise_level * (1.3 - 0.5 * intensity) * (0.35 + 0.65 * flow)
+    # Unvoiced frames of a voiced class are whispered: noise through the same vowel.
+    unvoiced = np.where(voiced_class > 0, 1.0, noise_level)
+    noise = rng.standard_normal(n) * (voicing * breath + (1.0 - voicing) * unvoiced)
+    active = np.maximum(voicing, (1.0 - voicing) * (unvoiced > 0))
+    for k, articulation in enumerate(table):
+        if articulation.burst != "none":
+            start, stop = plan.starts[k], plan.starts[k + 1]
+            samples, where = burst(
+                articulation.burst, length=int(stop - start), sample_rate=sample_rate, rng=rng
+            )
+            noise[start:stop] += samples
+            active[start:stop] = where
+    return voicing * pulses, noise, active
+
+
+def _pitch_samples(prosody: Prosody, n: int, sample_rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per-sample F0 (interpolated over voiced frames only) and the frame voicing (0/1).
+
+    Frame ``i`` of the prosody describes the time ``i / rate`` (as :mod:`synthesis.prosody`
+    measures it); a sample takes the voicing of its nearest frame.
+    """
+    times = np.arange(n) / sample_rate
+    voiced = prosody.pitch > 0
+    if not voiced.any():
+        return np.full(n, 100.0), np.zeros(n)
+    f0 = np.interp(times, np.flatnonzero(voiced) / prosody.rate, prosody.pitch[voiced])
+    frame = np.clip(np.rint(times * prosody.rate).astype(np.int64), 0, prosody.n_frames - 1)
+    return f0, voiced[frame].astype(np.float64)
+
+
+def _vocal_tract(
+    voiced: np.ndarray, noise: np.ndarray, plan: _Plan, sample_rate: float
+) -> np.ndarray:
+    """Filter both sources, gliding between the segments' filters.
+
+    Noise goes through a damped copy of a vowel's tract: with the glottis open (aspiration,
+    whisper) the formants widen, and noise through the modal, narrow resonances would ring
+    periodically enough for a pitch tracker to call it voiced.
+    """
+    output = np.zeros_like(voiced)
+    names = np.array(plan.filters)[plan.segment] if plan.segment.size else np.array([])
+    tail = round(0.05 * sample_rate)
+    for name in sorted(set(plan.filters)):
+        weight = _smooth((names == name).astype(np.float64), GLIDE_SECONDS, sample_rate)
+        used = np.flatnonzero(weight > 1e-6)
+        if used.size == 0:
+            continue
+        span = slice(int(used[0]), min(voiced.size, int(used[-1]) + 1 + tail))
+        articulation = ARTICULATIONS.get(name, ARTICULATIONS["vowel"])
+        if articulation.voiced and voiced[span].any():
+            sos = articulation_sos(articulation, sample_rate)
+            output[span] += signal.sosfilt(sos, voiced[span] * weight[span])
+        damping = ASPIRATION_DAMPING if articulation.voiced else 1.0
+        sos = articulation_sos(articulation, sample_rate, damping=damping)
+        output[span] += signal.sosfilt(sos, noise[span] * weight[span])
+    return output
+
+
+def _follow_energy(
+    voice: np.ndarray, active: np.ndarray, target: np.ndarray, sample_rate: float
+) -> np.ndarray:
+    """Scale ``voice`` so that its short-time RMS follows ``target`` where sources are active.
+
+    The RMS is measured on the active part of each window only (a window that straddles an
+    onset is not boosted for its silent half); between active stretches the gain is carried
+    over, so filter ringing decays at its natural level.
+    """
+    n = voice.size
+    hop = max(1, round(LOUDNESS_HOP_SECONDS * sample_rate))
+    centres = np.arange(hop // 2, n, hop)
+    if centres.size == 0:
+        return np.zeros(n)
+    power = _smooth(voice**2, LOUDNESS_WINDOW_SECONDS, sample_rate)[centres]
+    presence = _smooth(active, LOUDNESS_WINDOW_SECONDS, sample_rate)[centres]
+    valid = (presence > 0.2) & (power > 1e-20)
+    if not valid.any():
+        return np.zeros(n)
+    gain = target[centres[valid]] * np.sqrt(presence[valid] / power[valid])
+    return voice * np.interp(np.arange(n), centres[valid], gain)
+
+
+def _silence_gate(plan: _Plan, sample_rate: float) -> np.ndarray:
+    """1 where sound may be, 0 in silences once the tract has rung out.
+
+    A silence passes the ring-out of the sound before it for :data:`RING_OUT_SECONDS`, then
+    fades to zero over 10 ms; nothing leaks into a silence ahead of the sound that follows it,
+    so every sound starts exactly at its phoneme.
+    """
+    sounding = ~plan.silent[plan.segment]
+    index = np.arange(sounding.size)
+    last_sound = np.maximum.accumulate(np.where(sounding, index, -(10**12)))
+    since = index - last_sound
+    ring, fade = RING_OUT_SECONDS * sample_rate, 0.01 * sample_rate
+    return np.clip((ring + fade - since) / fade, 0.0, 1.0)
+
+
+def _frames_to_samples(values: np.ndarray, rate: float, n: int, sample_rate: float) -> np.ndarray:
+    """Linear interpolation of frame values (frame ``i`` at ``i / rate``) onto sample times."""
+    if values.size == 0:
+        return np.zeros(n)
+    return np.interp(np.arange(n) / sample_rate, np.arange(values.size) / rate, values)
+
+
+def _smooth(values: np.ndarray, seconds: float, sample_rate: float) -> np.ndarray:
+    """A triangular moving average spanning ``seconds`` (two box filters of half the span)."""
+    size = max(1, round(0.5 * seconds * sample_rate))
+    if values.size == 0 or size == 1:
+        return values.astype(np.float64)
+    once = ndimage.uniform_filter1d(values.astype(np.float64), size, mode="nearest")
+    return ndimage.uniform_filter1d(once, size, mode="nearest")
