@@ -166,7 +166,8 @@ def tukey_independent_wide(ratings: np.ndarray) -> pd.DataFrame:
     t = _t_ratio(diff, se)
     df = float(result.df_total)
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
-    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, tukey_p(t, df))
+    p_adj = np.clip(np.asarray(result.pvalues, dtype=float)[rows], 0.0, 1.0)
+    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, p_adj)
 
 
 def pairwise_wilcoxon_wide(ratings: np.ndarray) -> pd.DataFrame:

@@ -1,0 +1,154 @@
+"""The paper's Table 1: for each condition pair and item, the higher condition and its stars.
+
+Rows are the pairs of :data:`analysis.design.PAIRS` (SL-SS, LL-LS, SS-LL, SS-LS, SL-LS, SL-LL);
+each cell is the condition with the higher mean followed by ``*``, ``**`` or ``***``
+(adjusted p < .05, .01, .001), or ``n.s.``. Rendered as Markdown, LaTeX (booktabs), HTML or CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import io
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import pandas as pd
+
+from analysis.design import ITEM_LABELS, PAIRS, POSTHOC_METHODS
+from analysis.errors import AnalysisError
+
+NOT_SIGNIFICANT = "n.s."
+
+
+@dataclass(frozen=True, slots=True)
+class Table1:
+    """Table 1 of a study.
+
+    Attributes
+    ----------
+    columns : tuple of str
+        The items, in column order.
+    pairs : tuple of str
+        The row labels, ``"SL-SS"`` etc.
+    cells : tuple of tuple of str
+        ``cells[row][column]``: ``"SL**"`` or ``"n.s."``.
+    method : str
+        The post-hoc method whose adjusted p-values made the stars.
+    """
+
+    columns: tuple[str, ...]
+    pairs: tuple[str, ...]
+    cells: tuple[tuple[str, ...], ...]
+    method: str
+
+    def __post_init__(self) -> None:
+        if len(self.cells) != len(self.pairs) or any(
+            len(row) != len(self.columns) for row in self.cells
+        ):
+            raise AnalysisError("Table 1 cells must be one row per pair and one cell per column")
+
+    def cell(self, pair: str, item: str) -> str:
+        """The cell of ``pair`` (``"LL-LS"``) and ``item``."""
+        return self.cells[self.pairs.index(pair)][self.columns.index(item)]
+
+
+def cell_text(row: pd.Series) -> str:
+    """One post-hoc row as a Table 1 cell: ``higher + stars``, or ``n.s.``."""
+    return f"{row['higher']}{row['stars']}" if row["stars"] else NOT_SIGNIFICANT
+
+
+def make_table1(
+    posthoc: Mapping[str, pd.DataFrame], *, columns: Sequence[str], method: str
+) -> Table1:
+    """Table 1 from each item's post-hoc table (:data:`analysis.posthoc.POSTHOC_COLUMNS`).
+
+    Parameters
+    ----------
+    posthoc : mapping of str to pd.DataFrame
+        Item → its post-hoc table by ``method``.
+    columns : sequence of str
+        The items to show, in order; each must be in ``posthoc``.
+    method : str
+        The post-hoc method the tables come from, recorded with the table.
+    """
+    if method not in POSTHOC_METHODS:
+        raise AnalysisError(f"posthoc method {method!r} is not one of {', '.join(POSTHOC_METHODS)}")
+    absent = [item for item in columns if item not in posthoc]
+    if absent:
+        raise AnalysisError(
+            f"Table 1 column(s) {', '.join(map(repr, absent))} not in the data "
+            f"(items: {', '.join(posthoc)})"
+        )
+    if not columns:
+        raise AnalysisError("Table 1 needs at least one column")
+    pairs = tuple(f"{a}-{b}" for a, b in PAIRS)
+    by_item = {item: _cells_by_pair(posthoc[item]) for item in columns}
+    cells = tuple(tuple(by_item[item][pair] for item in columns) for pair in pairs)
+    return Table1(tuple(columns), pairs, cells, method)
+
+
+def _cells_by_pair(table: pd.DataFrame) -> dict[str, str]:
+    return {f"{row['a']}-{row['b']}": cell_text(row) for _, row in table.iterrows()}
+
+
+def _labels(table: Table1) -> list[str]:
+    return [ITEM_LABELS.get(item, item) for item in table.columns]
+
+
+def to_markdown(table: Table1) -> str:
+    """Table 1 as a GitHub-flavoured Markdown table."""
+    header = ["Conditions", *_labels(table)]
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(["---"] * len(header)) + "|"]
+    for pair, row in zip(table.pairs, table.cells, strict=True):
+        lines.append("| " + " | ".join([pair, *row]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _latex_cell(text: str) -> str:
+    if text == NOT_SIGNIFICANT:
+        return "n.s."
+    stars = len(text) - len(text.rstrip("*"))
+    return text[: len(text) - stars] + (f"$^{{{'*' * stars}}}$" if stars else "")
+
+
+def to_latex(table: Table1) -> str:
+    """Table 1 as a LaTeX ``tabular`` with booktabs rules (needs ``\\usepackage{booktabs}``)."""
+    header = ["Conditions", *(label.replace("&", r"\&") for label in _labels(table))]
+    lines = [
+        r"\begin{tabular}{l" + "c" * len(table.columns) + "}",
+        r"\toprule",
+        " & ".join(header) + r" \\",
+        r"\midrule",
+    ]
+    for pair, row in zip(table.pairs, table.cells, strict=True):
+        lines.append(" & ".join([pair, *(_latex_cell(text) for text in row)]) + r" \\")
+    lines += [r"\bottomrule", r"\end{tabular}"]
+    return "\n".join(lines) + "\n"
+
+
+def to_html(table: Table1) -> str:
+    """Table 1 as an HTML ``<table>`` fragment (class ``table1``)."""
+    head = "".join(f"<th>{html.escape(label)}</th>" for label in ["Conditions", *_labels(table)])
+    body = []
+    for pair, row in zip(table.pairs, table.cells, strict=True):
+        cells = "".join(
+            f'<td class="{"ns" if text == NOT_SIGNIFICANT else "sig"}">{html.escape(text)}</td>'
+            for text in row
+        )
+        body.append(f"<tr><th>{html.escape(pair)}</th>{cells}</tr>")
+    return (
+        f'<table class="table1">\n<thead><tr>{head}</tr></thead>\n<tbody>\n'
+        + "\n".join(body)
+        + "\n</tbody>\n</table>\n"
+    )
+
+
+def to_csv(table: Table1) -> str:
+    """Table 1 as CSV: a ``pair`` column, then one column per item key."""
+    stream = io.StringIO()
+    writer = csv.writer(stream, lineterminator="\n")
+    writer.writerow(["pair", *table.columns])
+    for pair, row in zip(table.pairs, table.cells, strict=True):
+        writer.writerow([pair, *row])
+    return stream.getvalue()

@@ -1,0 +1,51 @@
+"""``analysis_10k_s``: the full analysis of 10,000 participants × 9 items × 4 conditions."""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import pandas as pd
+
+PARTICIPANTS = 10_000
+SEED = 20140505
+
+
+def simulated_responses(participants: int = PARTICIPANTS, *, seed: int = SEED) -> pd.DataFrame:
+    """A tidy responses table with small condition effects and participant offsets."""
+    from analysis import CONDITIONS, ITEMS
+
+    rng = np.random.default_rng(seed)
+    k, m = len(CONDITIONS), len(ITEMS)
+    ids = np.array([f"P{p + 1:05d}" for p in range(participants)])
+    effects = rng.normal(0.0, 0.3, size=(1, k, m))
+    latent = 3.0 + rng.normal(0.0, 0.7, size=(participants, 1, 1)) + effects
+    latent = latent + rng.normal(0.0, 0.8, size=(participants, k, m))
+    return pd.DataFrame(
+        {
+            "participant": np.repeat(ids, k * m),
+            "condition": np.tile(np.repeat(CONDITIONS, m), participants),
+            "item": np.tile(ITEMS, participants * k),
+            "rating": np.clip(np.rint(latent), 1, 5).astype(int).ravel(),
+        }
+    )
+
+
+def full_analysis(responses: pd.DataFrame) -> None:
+    """Validation, every item's tests (all post-hoc methods and Wilcoxon) and Table 1."""
+    from analysis import analyze, to_markdown, validate_responses
+
+    study = analyze(validate_responses(responses))
+    to_markdown(study.table1)
+
+
+def run(quick: bool) -> dict[str, float]:
+    responses = simulated_responses()
+    full_analysis(responses.head(36 * 50))  # imports and first-call caches out of the timing
+    times = []
+    for _ in range(1 if quick else 3):
+        started = time.perf_counter()
+        full_analysis(responses)
+        times.append(time.perf_counter() - started)
+    return {"analysis_10k_s": statistics.median(times)}

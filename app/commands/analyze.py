@@ -1,0 +1,59 @@
+"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--json]``: Table 1 and the full report."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+POSTHOC_CHOICES = ("tukey-mv", "tukey-pooled", "holm", "tukey-independent")
+"""The post-hoc methods of :mod:`analysis` (repeated here so that ``--help`` stays instant)."""
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "analyze",
+        help="Table 1 and the full report from a study DB or tidy CSV",
+        description=(
+            "Analyses a study's responses (a tidy responses CSV, or a study SQLite database "
+            "with a 'responses' table or view): per item a repeated-measures ANOVA with "
+            "sphericity test and Greenhouse-Geisser correction, the role x expression ANOVA, "
+            "Friedman's test, post-hoc comparisons of the condition pairs and Wilcoxon "
+            "signed-rank checks. Writes report.html, table1.{md,tex,html,csv}, anova.csv, "
+            "posthoc.csv and the plots into --out."
+        ),
+    )
+    parser.add_argument("data", type=Path, help="tidy responses .csv or study .db")
+    parser.add_argument("--out", type=Path, required=True, help="output folder (created)")
+    parser.add_argument(
+        "--posthoc",
+        choices=POSTHOC_CHOICES,
+        default="tukey-mv",
+        help="post-hoc method behind Table 1's stars (default: tukey-mv)",
+    )
+    parser.add_argument(
+        "--columns",
+        help="Table 1's items, comma-separated (default: agent_liking,stiff,warm,boring,"
+        "amusing,cold)",
+    )
+    parser.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from analysis import analyze, read_responses, to_json_dict, to_markdown, write_report
+
+    responses = read_responses(args.data)
+    columns = None
+    if args.columns is not None:
+        columns = [name.strip() for name in args.columns.split(",") if name.strip()]
+    study = analyze(responses, posthoc=args.posthoc, columns=columns)
+    written = write_report(study, args.out, source=args.data.name)
+    if args.json:
+        print(json.dumps(to_json_dict(study), allow_nan=False))
+        return 0
+    print(to_markdown(study.table1), end="")
+    print(f"stars: {study.posthoc_method}; {len(study.exclusions)} participant-item exclusion(s)")
+    print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
+    return 0
