@@ -180,6 +180,8 @@ class LaughRequest:
         for i, (start, end, label) in enumerate(intervals):
             if not (math.isfinite(start) and math.isfinite(end)):
                 raise SynthesisError(f"segment {i} has a non-finite time ({start!r}, {end!r})")
+            if i == 0 and start < -tolerance:
+                raise SynthesisError(f"segment 0 ({label!r}) starts at {start:.4f} s, before t = 0")
             if start < previous_end - tolerance:
                 raise SynthesisError(
                     f"segment {i} ({label!r}) starts at {start:.4f} s, overlapping the previous "

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.model import Phoneme, Prosody
@@ -33,7 +36,8 @@ def located(path: Path) -> Iterator[None]:
         yield
     except SynthesisError as error:
         message = str(error)
-        if message.startswith(str(path)):
+        # Errors about a file inside a Greta folder already name that file.
+        if message.startswith((f"{path}: ", f"{path}{os.sep}")):
             raise
         raise SynthesisError(f"{path}: {message}") from None
 
@@ -100,3 +104,15 @@ def parse_integer(token: str, *, what: str) -> int:
     if not stripped.isdigit() or not stripped.isascii() or len(stripped) > 18:
         raise SynthesisError(f"{what} is not an integer ({quote(token)})")
     return int(token)
+
+
+def rounded_boundaries(boundaries: np.ndarray, units_per_second: float) -> np.ndarray:
+    """Phoneme boundaries in whole time units, each at least one unit after the previous.
+
+    Rounding boundaries rather than durations keeps the segments contiguous and the total
+    within half a unit; raising a boundary that collapsed onto its predecessor keeps every
+    phoneme, however short, readable again.
+    """
+    ticks = np.rint(np.asarray(boundaries) * units_per_second).astype(np.int64)
+    steps = np.arange(ticks.size)
+    return np.maximum.accumulate(ticks - steps) + steps

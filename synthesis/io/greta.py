@@ -26,6 +26,7 @@ from synthesis.io._common import (
     parse_number,
     quote,
     read_text,
+    rounded_boundaries,
 )
 from synthesis.model import LaughRequest, Phoneme, Prosody, fit_prosody
 from synthesis.phonemes import PHONEMES, phoneme_index
@@ -85,11 +86,7 @@ def write(request: LaughRequest, folder: Path) -> None:
 
 def quantised_frames(request: LaughRequest) -> np.ndarray:
     """Each phoneme's duration in whole 25 fps frames (boundaries rounded, at least 1 frame)."""
-    boundaries = np.rint(request.boundaries * FPS).astype(np.int64)
-    # Raising each boundary to at least one frame after the previous keeps every phoneme.
-    steps = np.arange(boundaries.size)
-    boundaries = np.maximum.accumulate(boundaries - steps) + steps
-    return np.diff(boundaries)
+    return np.diff(rounded_boundaries(request.boundaries, FPS))
 
 
 def _prosody(folder: Path) -> Prosody | None:

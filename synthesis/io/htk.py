@@ -15,10 +15,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from synthesis.errors import SynthesisError
-from synthesis.io._common import RequestParts, parse_number, quote, read_text
+from synthesis.io._common import RequestParts, parse_number, quote, read_text, rounded_boundaries
 from synthesis.model import LaughRequest
 
 HTK_UNITS_PER_SECOND = 10_000_000
@@ -60,8 +58,7 @@ def write(request: LaughRequest, path: Path) -> None:
 
 def format_request(request: LaughRequest) -> str:
     """The text of ``request``'s segments in HTK ``.lab`` form."""
-    # Rounding the boundaries, not the durations, keeps the segments contiguous.
-    ticks = np.rint(request.boundaries * HTK_UNITS_PER_SECOND).astype(np.int64)
+    ticks = rounded_boundaries(request.boundaries, HTK_UNITS_PER_SECOND)
     lines = [
         f"{start} {end} {label}"
         for start, end, label in zip(ticks[:-1], ticks[1:], request.labels, strict=True)

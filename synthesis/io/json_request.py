@@ -22,6 +22,9 @@ from synthesis.errors import SynthesisError
 from synthesis.io._common import RequestParts, quote, read_text
 from synthesis.model import LaughRequest, Phoneme, Prosody
 
+MIN_RATE, MAX_RATE = 1.0, 1000.0
+"""Prosody frame rates accepted (frames per second); laughlab's own is 100."""
+
 _TOP_KEYS = frozenset({"phonemes", "prosody", "intensity"})
 _PHONEME_KEYS = frozenset({"label", "duration"})
 _PROSODY_KEYS = frozenset({"rate", "pitch", "energy"})
@@ -111,6 +114,9 @@ def _prosody(value: Any) -> Prosody:
     for key in sorted(_PROSODY_KEYS - set(entry)):
         raise SynthesisError(f'"prosody" is missing "{key}"')
     rate = _number(entry["rate"], "prosody.rate")
+    if not MIN_RATE <= rate <= MAX_RATE:
+        # Absurd rates would make padding allocate without bound.
+        raise SynthesisError(f"prosody.rate must be in {MIN_RATE:g}..{MAX_RATE:g} ({quote(rate)})")
     pitch = _numbers(entry["pitch"], "prosody.pitch")
     energy = _numbers(entry["energy"], "prosody.energy")
     try:

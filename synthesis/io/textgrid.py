@@ -11,7 +11,7 @@ hold no prosody: give a recording with ``wav=``.
 
 Reading uses a strict reader of Praat's token stream rather than praatio's, which stops silently
 at a truncated short-form file and drops minus signs from times; writing uses praatio, whose
-output Praat opens. Times are written with full float precision.
+output Praat opens. Times are written rounded to 1e-12 s.
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 from typing import Literal
+
+import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.io._common import RequestParts, located, parse_number, quote, read_text
@@ -66,6 +68,11 @@ def parse(text: str) -> RequestParts:
 
 def parse_intervals(text: str) -> list[tuple[float, float, str]]:
     """The raw intervals of the phone tier of a TextGrid's text."""
+    if '"ooTextFile' not in text[:1000]:
+        start = text.lstrip()[:20]
+        raise SynthesisError(
+            f'not a Praat text file (no "ooTextFile" header; starts {quote(start)})'
+        )
     tokens = _Tokens(text)
     file_type = tokens.string("the file type")
     if not file_type.startswith("ooTextFile"):
@@ -86,7 +93,9 @@ def write(request: LaughRequest, path: Path, *, form: Literal["long", "short"] =
     """Write the segments of ``request`` as a one-tier TextGrid (prosody is not written)."""
     from praatio import textgrid as praatio_textgrid
 
-    boundaries = request.boundaries.tolist()
+    # Picoseconds are far below any timing that matters and keep 0.36 from printing as
+    # 0.36000000000000004 (a sum of float durations) in Praat.
+    boundaries = np.round(request.boundaries, 12).tolist()
     entries = [
         (start, end, label)
         for start, end, label in zip(boundaries[:-1], boundaries[1:], request.labels, strict=True)
