@@ -54,9 +54,9 @@ def main() -> None:
     decibels = 10 * np.log10(power + 1e-14)
     axes.pcolormesh(
         frame_times, frequencies, decibels, shading="auto", cmap="magma",
-        vmin=decibels.max() - 80, vmax=decibels.max(),
+        vmin=decibels.max() - 70, vmax=decibels.max(),
     )  # fmt: skip
-    axes.set_ylim(0, 6000)
+    axes.set_ylim(0, 8000)
     axes.set_ylabel("frequency (Hz)")
     axes.set_xlabel("time (s)")
     frame_centres = np.arange(requested.n_frames) / requested.rate
@@ -68,7 +68,7 @@ def main() -> None:
     for start, phoneme in zip(request.boundaries[:-1], request.phonemes, strict=True):
         axes.axvline(start, color="white", linewidth=0.3, alpha=0.5)
         label = "h" if phoneme.label == "fricative" and phoneme.duration < 0.2 else phoneme.label
-        axes.text(start + 0.005, 5700, label[:4], color="white", fontsize=7)
+        axes.text(start + 0.005, 7600, label[:4], color="white", fontsize=7)
     axes.legend(loc="upper right", fontsize=8, facecolor="black", labelcolor="white")
     figure.tight_layout()
     args.out.parent.mkdir(parents=True, exist_ok=True)

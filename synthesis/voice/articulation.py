@@ -62,7 +62,7 @@ class Articulation:
     highpass: float = 0.0
 
 
-_UPPER: Final = ((3600.0, 250.0), (4600.0, 300.0))
+_UPPER: Final = ((3600.0, 250.0), (4600.0, 300.0), (5600.0, 450.0))
 
 ARTICULATIONS: Final[dict[str, Articulation]] = {
     "a": Articulation(((850.0, 110.0), (1300.0, 120.0), (2800.0, 170.0), *_UPPER)),
@@ -90,7 +90,7 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
         closing=0.3,
     ),
     "ne": Articulation(
-        ((270.0, 120.0), (1150.0, 300.0), (2300.0, 400.0)),
+        ((270.0, 350.0), (1150.0, 500.0), (2300.0, 600.0)),
         antiformant=(850.0, 200.0),
         voiced=False,
         noise=1.0,

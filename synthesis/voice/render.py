@@ -162,7 +162,10 @@ def _excitation(
     pulses, flow = glottal_source(
         f0, sample_rate=sample_rate, closing=closing, jitter=jitter, shimmer=shimmer, rng=rng
     )
-    breath = noise_level * (1.3 - 0.5 * intensity) * (0.35 + 0.65 * flow)
+    # Calls get breathier as they run out of air; the noise pulses with the glottal flow.
+    lengths = np.maximum(np.diff(plan.starts), 1)[plan.segment]
+    progress = (np.arange(n) - plan.starts[plan.segment]) / lengths
+    breath = noise_level * (1.3 - 0.5 * intensity) * (0.6 + 0.9 * progress) * (0.35 + 0.65 * flow)
     # Unvoiced frames of a voiced class are whispered: noise through the same vowel.
     unvoiced = np.where(voiced_class > 0, 1.0, noise_level)
     noise = rng.standard_normal(n) * (voicing * breath + (1.0 - voicing) * unvoiced)

@@ -16,6 +16,9 @@ import numpy as np
 OPEN_QUOTIENT = 0.62
 """Fraction of each glottal cycle the folds are open: laughter is breathy, so above modal 0.5."""
 
+MIN_FALL_SAMPLES = 4.0
+"""Shortest glottal closing phase, in samples: sharper closures would alias at low rates."""
+
 JITTER_STEP_SECONDS = 0.002
 """Time between independent F0 perturbations (about one cycle at laughter's F0)."""
 
@@ -55,6 +58,8 @@ def glottal_source(
     wobble = np.interp(np.arange(n) / step, np.arange(coarse.size), coarse)
     cycles = np.cumsum(f0 * np.exp(jitter * wobble)) / sample_rate
     phase = cycles - np.floor(cycles)
+    # A closing phase of under a few samples cannot be represented: it would alias.
+    closing = np.clip(closing, MIN_FALL_SAMPLES * f0 / (OPEN_QUOTIENT * sample_rate), 0.5)
     rise = OPEN_QUOTIENT * (1.0 - closing)
     fall = OPEN_QUOTIENT * closing
     opening = phase < rise
