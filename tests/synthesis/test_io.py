@@ -40,7 +40,9 @@ def _request(rng: np.random.Generator, *, n: int = 12) -> LaughRequest:
     """Random labels; durations of whole 25 fps frames, so that every format is exact."""
     labels = rng.choice(PHONEMES, size=n)
     frames = rng.integers(1, 10, size=n)
-    phonemes = tuple(Phoneme(str(label), int(f) / 25) for label, f in zip(labels, frames))
+    phonemes = tuple(
+        Phoneme(str(label), int(f) / 25) for label, f in zip(labels, frames, strict=True)
+    )
     n_frames = round(sum(p.duration for p in phonemes) * 100)
     pitch = np.where(rng.random(n_frames) < 0.6, rng.uniform(100, 900, n_frames), 0.0)
     prosody = Prosody(100, pitch, rng.uniform(1e-3, 5e-2, n_frames))
@@ -378,9 +380,11 @@ def _read_any(path: Path) -> None:
         try:
             request = read_request(path)
         except SynthesisError as error:
-            assert str(error).startswith(str(path))
+            message = str(error)
         else:
+            message = str(path)
             assert isinstance(request, LaughRequest)
+    assert message.startswith(str(path))
 
 
 @pytest.mark.parametrize("name", ["x.json", "x.lab", "x.TextGrid"])
@@ -424,20 +428,22 @@ def test_valid_looking_htk(
     _read_any(path)
 
 
+TIMES = st.lists(
+    st.floats(-1, 700) | st.sampled_from([math.nan, math.inf]), min_size=1, max_size=10
+)
+
+
 @FUZZ
 @given(
-    times=st.lists(
-        st.floats(-1, 700) | st.sampled_from([math.nan, math.inf]), min_size=1, max_size=10
-    ),
+    times=TIMES | TIMES.map(sorted),  # sorted times tile often enough to reach the model
     labels=st.lists(LABELS, min_size=1, max_size=10),
     short=st.booleans(),
-    ordered=st.booleans(),
     cut=st.integers(0, 2000) | st.just(0),
 )
 def test_valid_looking_textgrid(
-    tmp_path: Path, times: list[float], labels: list[str], short: bool, ordered: bool, cut: int
+    tmp_path: Path, times: list[float], labels: list[str], short: bool, cut: int
 ) -> None:
-    boundaries = [0.0, *(sorted(times) if ordered else times)]
+    boundaries = [0.0, *times]
     n = min(len(labels), len(boundaries) - 1)
     request_text = _textgrid_text(boundaries[: n + 1], labels[:n], short=short)
     path = tmp_path / "x.TextGrid"
@@ -452,7 +458,10 @@ def _textgrid_text(boundaries: list[float], labels: list[str], *, short: bool) -
     if short:
         head = f'File type = "ooTextFile"\nObject class = "TextGrid"\n\n0\n{end}\n<exists>\n1\n'
         body = f'"IntervalTier"\n"phones"\n0\n{end}\n{len(labels)}\n'
-        rows = [f'{a}\n{b}\n"{q}"\n' for a, b, q in zip(boundaries, boundaries[1:], quoted)]
+        rows = [
+            f'{a}\n{b}\n"{q}"\n'
+            for a, b, q in zip(boundaries[:-1], boundaries[1:], quoted, strict=True)
+        ]
         return head + body + "".join(rows)
     head = (
         f'File type = "ooTextFile"\nObject class = "TextGrid"\n\nxmin = 0\nxmax = {end}\n'
@@ -463,7 +472,9 @@ def _textgrid_text(boundaries: list[float], labels: list[str], *, short: bool) -
     rows = [
         f"        intervals [{i}]:\n            xmin = {a}\n            xmax = {b}\n"
         f'            text = "{q}"\n'
-        for i, (a, b, q) in enumerate(zip(boundaries, boundaries[1:], quoted), start=1)
+        for i, (a, b, q) in enumerate(
+            zip(boundaries[:-1], boundaries[1:], quoted, strict=True), start=1
+        )
     ]
     return head + "".join(rows)
 
