@@ -30,7 +30,9 @@ def _frozen_array(values: object, *, name: str, ndim: int) -> np.ndarray:
     bad = ~np.isfinite(array)
     if bad.any():
         index = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise SynthesisError(f"{name} must be finite; value {array[index]!r} at index {index}")
+        raise SynthesisError(
+            f"{name} must be finite; value {float(array[index])!r} at index {index}"
+        )
     array.setflags(write=False)
     return array
 
@@ -84,7 +86,7 @@ class Prosody:
             if values.size and values.min() < 0:
                 index = int(values.argmin())
                 raise SynthesisError(
-                    f"{name} must be >= 0; value {values[index]!r} at frame {index}"
+                    f"{name} must be >= 0; value {float(values[index])!r} at frame {index}"
                 )
         object.__setattr__(self, "pitch", pitch)
         object.__setattr__(self, "energy", energy)

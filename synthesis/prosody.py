@@ -115,7 +115,9 @@ def _mono(samples: np.ndarray) -> np.ndarray:
         raise SynthesisError(f"samples must have shape (n,) or (n, C), got {array.shape}")
     if not np.isfinite(array).all():
         index = int(np.argmin(np.isfinite(array)))
-        raise SynthesisError(f"samples must be finite; value {array[index]!r} at index {index}")
+        raise SynthesisError(
+            f"samples must be finite; value {float(array[index])!r} at index {index}"
+        )
     return array
 
 
