@@ -42,6 +42,9 @@ LOUDNESS_HOP_SECONDS = 0.005
 RING_OUT_SECONDS = 0.02
 """How long the vocal tract may ring into a silence before the output is gated to zero."""
 PEAK_LIMIT = 0.99
+RUN_GAP_SECONDS = 0.05
+"""Silence after which a filter restarts from rest: the narrowest formant (80 Hz wide) has
+decayed by over 100 dB by then."""
 
 _QUIET = Articulation(formants=(), voiced=False, noise=0.0)
 
@@ -157,28 +160,49 @@ def _excitation(
     voiced_class, noise_level, closing, jitter, shimmer = per_segment.T
     f0, frame_voiced = _pitch_samples(prosody, n, sample_rate)
     voicing = _smooth(voiced_class * frame_voiced, 0.003, sample_rate)
-    # Loud laughs are pressed (sharper closure), soft ones breathier.
-    closing = closing * (1.15 - 0.3 * intensity)
+    # The glottis runs only where voicing is on (computing it elsewhere would be thrown away).
+    on = np.flatnonzero(voicing > 1e-9)
     pulses, flow = glottal_source(
-        f0, sample_rate=sample_rate, closing=closing, jitter=jitter, shimmer=shimmer, rng=rng
+        f0[on],
+        sample_rate=sample_rate,
+        # Loud laughs are pressed (a sharper closure), soft ones lax.
+        closing=closing[on] * (1.15 - 0.3 * intensity),
+        jitter=jitter[on],
+        shimmer=shimmer[on],
+        rng=rng,
     )
     # Calls get breathier as they run out of air; the noise pulses with the glottal flow.
-    lengths = np.maximum(np.diff(plan.starts), 1)[plan.segment]
-    progress = (np.arange(n) - plan.starts[plan.segment]) / lengths
-    breath = noise_level * (1.3 - 0.5 * intensity) * (0.6 + 0.9 * progress) * (0.35 + 0.65 * flow)
+    lengths = np.maximum(np.diff(plan.starts), 1)[plan.segment[on]]
+    progress = (on - plan.starts[plan.segment[on]]) / lengths
+    breath = (1.3 - 0.5 * intensity) * (0.6 + 0.9 * progress) * (0.35 + 0.65 * flow)
     # Unvoiced frames of a voiced class are whispered: noise through the same vowel.
-    unvoiced = np.where(voiced_class > 0, 1.0, noise_level)
-    noise = rng.standard_normal(n) * (voicing * breath + (1.0 - voicing) * unvoiced)
-    active = np.maximum(voicing, (1.0 - voicing) * (unvoiced > 0))
-    for k, articulation in enumerate(table):
+    level = np.where(voiced_class > 0, 1.0, noise_level) * (1.0 - voicing)
+    active = level > 0
+    level[on] += voicing[on] * noise_level[on] * breath
+    noise = rng.standard_normal(n) * level
+    voiced = np.zeros(n)
+    voiced[on] = voicing[on] * pulses
+    activity = np.maximum(voicing, active)
+    _add_bursts(plan, noise, activity, sample_rate, rng)
+    return voiced, noise, activity
+
+
+def _add_bursts(
+    plan: _Plan,
+    noise: np.ndarray,
+    activity: np.ndarray,
+    sample_rate: float,
+    rng: np.random.Generator,
+) -> None:
+    """Add the clicks and plosive releases to ``noise`` and mark where they sound, in place."""
+    for k, articulation in enumerate(plan.articulations):
         if articulation.burst != "none":
             start, stop = plan.starts[k], plan.starts[k + 1]
             samples, where = burst(
                 articulation.burst, length=int(stop - start), sample_rate=sample_rate, rng=rng
             )
             noise[start:stop] += samples
-            active[start:stop] = where
-    return voicing * pulses, noise, active
+            activity[start:stop] = where
 
 
 def _pitch_samples(prosody: Prosody, n: int, sample_rate: float) -> tuple[np.ndarray, np.ndarray]:
@@ -207,21 +231,36 @@ def _vocal_tract(
     """
     output = np.zeros_like(voiced)
     names = np.array(plan.filters)[plan.segment] if plan.segment.size else np.array([])
-    tail = round(0.05 * sample_rate)
+    gap = round(RUN_GAP_SECONDS * sample_rate)
     for name in sorted(set(plan.filters)):
         weight = _smooth((names == name).astype(np.float64), GLIDE_SECONDS, sample_rate)
-        used = np.flatnonzero(weight > 1e-6)
-        if used.size == 0:
-            continue
-        span = slice(int(used[0]), min(voiced.size, int(used[-1]) + 1 + tail))
         articulation = ARTICULATIONS.get(name, ARTICULATIONS["vowel"])
-        if articulation.voiced and voiced[span].any():
+        if articulation.voiced:
             sos = articulation_sos(articulation, sample_rate)
-            output[span] += signal.sosfilt(sos, voiced[span] * weight[span])
+            _filter_runs(output, voiced * weight, sos, gap=gap)
         damping = ASPIRATION_DAMPING if articulation.voiced else 1.0
         sos = articulation_sos(articulation, sample_rate, damping=damping)
-        output[span] += signal.sosfilt(sos, noise[span] * weight[span])
+        _filter_runs(output, noise * weight, sos, gap=gap)
     return output
+
+
+def _filter_runs(output: np.ndarray, source: np.ndarray, sos: np.ndarray, *, gap: int) -> None:
+    """Add ``source`` filtered by ``sos`` to ``output`` in place, one run of sound at a time.
+
+    Filtering long stretches of zeros lets the filter state decay into subnormal numbers,
+    which slows IIR filtering tenfold. Runs are split at silent gaps of ``gap`` samples
+    (:data:`RUN_GAP_SECONDS`), after which the ringing is below -100 dB: each run starts
+    from rest.
+    """
+    nonzero = np.flatnonzero(source)
+    if nonzero.size == 0:
+        return
+    breaks = np.flatnonzero(np.diff(nonzero) > gap)
+    starts = nonzero[np.concatenate([[0], breaks + 1])]
+    stops = nonzero[np.concatenate([breaks, [nonzero.size - 1]])] + 1
+    for start, stop in zip(starts, stops, strict=True):
+        end = min(output.size, int(stop) + gap)
+        output[start:end] += signal.sosfilt(sos, source[start:end])
 
 
 def _follow_energy(
@@ -235,16 +274,32 @@ def _follow_energy(
     """
     n = voice.size
     hop = max(1, round(LOUDNESS_HOP_SECONDS * sample_rate))
-    centres = np.arange(hop // 2, n, hop)
-    if centres.size == 0:
-        return np.zeros(n)
-    power = _smooth(voice**2, LOUDNESS_WINDOW_SECONDS, sample_rate)[centres]
-    presence = _smooth(active, LOUDNESS_WINDOW_SECONDS, sample_rate)[centres]
+    if n == 0:
+        return np.zeros(0)
+    # Block means, then a short triangular average across blocks: a 25 ms window at 5 ms
+    # steps, computed on 1/hop of the samples.
+    kernel = np.array([1.0, 2.0, 3.0, 2.0, 1.0]) / 9.0
+    power = np.convolve(_block_means(voice**2, hop), kernel, mode="same")
+    presence = np.convolve(_block_means(active, hop), kernel, mode="same")
+    centres = (np.arange(power.size) + 0.5) * hop
     valid = (presence > 0.2) & (power > 1e-20)
     if not valid.any():
         return np.zeros(n)
-    gain = target[centres[valid]] * np.sqrt(presence[valid] / power[valid])
+    wanted = np.interp(centres[valid], np.arange(n), target)
+    gain = wanted * np.sqrt(presence[valid] / power[valid])
     return voice * np.interp(np.arange(n), centres[valid], gain)
+
+
+def _block_means(values: np.ndarray, hop: int) -> np.ndarray:
+    """Means of consecutive blocks of ``hop`` samples (the last one may be shorter).
+
+    Returns
+    -------
+    means : np.ndarray [shape=(ceil(n / hop),)]
+    """
+    sums = np.add.reduceat(values, np.arange(0, values.size, hop))
+    counts = np.diff(np.append(np.arange(0, values.size, hop), values.size))
+    return sums / counts
 
 
 def _silence_gate(plan: _Plan, sample_rate: float) -> np.ndarray:
@@ -270,9 +325,25 @@ def _frames_to_samples(values: np.ndarray, rate: float, n: int, sample_rate: flo
 
 
 def _smooth(values: np.ndarray, seconds: float, sample_rate: float) -> np.ndarray:
-    """A triangular moving average spanning ``seconds`` (two box filters of half the span)."""
+    """A triangular moving average spanning ``seconds`` of a piecewise-constant signal.
+
+    Only the neighbourhoods of the steps are filtered (two box filters of half the span):
+    elsewhere the average of a constant is that constant, and masks over long laughs have few
+    steps, so this costs a fraction of filtering every sample.
+    """
+    source = values.astype(np.float64)
+    out = source.copy()
     size = max(1, round(0.5 * seconds * sample_rate))
-    if values.size == 0 or size == 1:
-        return values.astype(np.float64)
-    once = ndimage.uniform_filter1d(values.astype(np.float64), size, mode="nearest")
-    return ndimage.uniform_filter1d(once, size, mode="nearest")
+    steps = np.flatnonzero(np.diff(source)) + 1
+    if size == 1 or steps.size == 0:
+        return out
+    # Merge the steps' neighbourhoods [step - size, step + size) where they overlap.
+    lows, highs = np.maximum(steps - size, 0), np.minimum(steps + size, out.size)
+    first = np.concatenate([[True], lows[1:] > highs[:-1]])
+    group_highs = np.maximum.reduceat(highs, np.flatnonzero(first))
+    for low, high in zip(lows[first], group_highs, strict=True):
+        start, stop = max(low - size, 0), min(high + size, out.size)
+        once = ndimage.uniform_filter1d(source[start:stop], size, mode="nearest")
+        smoothed = ndimage.uniform_filter1d(once, size, mode="nearest")
+        out[low:high] = smoothed[low - start : high - start]
+    return out
