@@ -94,7 +94,8 @@ def natural_prosody(
             energy[frames] = call_peak * CLASS_ENERGY.get(phoneme.label, 1.0) * _call_envelope(u)
         else:
             energy[frames] = peak * _noise_envelope(phonemes, k, u)
-    return Prosody(rate, np.clip(pitch, 60.0, 950.0) * (pitch > 0), energy)
+    # Within the range Praat tracks for laughlab (75..1000 Hz), with a margin.
+    return Prosody(rate, np.clip(pitch, 80.0, 900.0) * (pitch > 0), energy)
 
 
 def _bout_positions(

@@ -35,6 +35,10 @@ from synthesis.voice.source import burst, glottal_source
 
 MIN_SAMPLE_RATE = 8000
 MAX_SAMPLE_RATE = 192000
+MIN_F0 = 30.0
+MAX_F0 = 2000.0
+"""Pitch range the voice accepts: wider than any laugh (Praat tracks 75..1000 Hz here), narrow
+enough to catch a contour in the wrong unit."""
 GLIDE_SECONDS = 0.02
 """Time over which formants move from one class to the next (coarticulation)."""
 LOUDNESS_WINDOW_SECONDS = 0.02
@@ -68,9 +72,13 @@ def synthesize_laugh(
     Voiced calls come from a glottal source at the request's pitch through formant filters
     chosen by class; fricatives are /h/ aspiration (before a call) or inhalation hiss; ``ne`` is
     breathy nasal noise; clicks and plosives are bursts; glottal stops and silences are silent.
-    The loudness follows the request's energy as frame RMS (so Praat measures it back); without
-    prosody, :func:`~synthesis.voice.natural_prosody` supplies pitch and energy from the
-    request's intensity.
+    Voiced classes follow the request's pitch on its voiced frames and are whispered on its
+    unvoiced ones; pitch on frames of unvoiced classes is ignored. The loudness follows the
+    request's energy as frame RMS, in absolute terms (so Praat measures it back), limited only
+    to keep peaks below 0.99. Without prosody, :func:`~synthesis.voice.natural_prosody`
+    supplies pitch and energy from the request's intensity; with it, the intensity only sets
+    the voice quality (louder laughs are more pressed, softer ones breathier), since the
+    measured energy already holds the loudness.
 
     Parameters
     ----------
@@ -86,15 +94,13 @@ def synthesize_laugh(
     -------
     samples : np.ndarray [shape=(round(request.duration * sample_rate),)]
         Mono float64 in [-1, 1]; sample 0 is the start of the first phoneme.
+
+    Raises
+    ------
+    SynthesisError
+        For a sample rate or seed out of range, or voiced pitch outside 30..2000 Hz.
     """
-    if isinstance(sample_rate, bool) or not isinstance(sample_rate, (int, np.integer)):
-        raise SynthesisError(f"sample_rate={sample_rate!r} must be an integer number of Hz")
-    if not MIN_SAMPLE_RATE <= sample_rate <= MAX_SAMPLE_RATE:
-        raise SynthesisError(
-            f"sample_rate={sample_rate!r} must be in {MIN_SAMPLE_RATE}..{MAX_SAMPLE_RATE} Hz"
-        )
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+    _check_options(request, sample_rate, seed)
     prosody = request.prosody
     if prosody is None:
         prosody = natural_prosody(
@@ -114,6 +120,25 @@ def synthesize_laugh(
     if peak > PEAK_LIMIT:
         samples *= PEAK_LIMIT / peak
     return samples
+
+
+def _check_options(request: LaughRequest, sample_rate: int, seed: int) -> None:
+    if isinstance(sample_rate, bool) or not isinstance(sample_rate, (int, np.integer)):
+        raise SynthesisError(f"sample_rate={sample_rate!r} must be an integer number of Hz")
+    if not MIN_SAMPLE_RATE <= sample_rate <= MAX_SAMPLE_RATE:
+        raise SynthesisError(
+            f"sample_rate={sample_rate!r} must be in {MIN_SAMPLE_RATE}..{MAX_SAMPLE_RATE} Hz"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+    if request.prosody is not None:
+        pitch = request.prosody.pitch
+        wrong = np.flatnonzero((pitch > 0) & ((pitch < MIN_F0) | (pitch > MAX_F0)))
+        if wrong.size:
+            raise SynthesisError(
+                f"pitch={float(pitch[wrong[0]])!r} Hz at frame {wrong[0]} is outside the voice's "
+                f"{MIN_F0:.0f}..{MAX_F0:.0f} Hz (0 marks an unvoiced frame)"
+            )
 
 
 def _plan(request: LaughRequest, n: int, sample_rate: float) -> _Plan:

@@ -264,6 +264,15 @@ def test_bad_options_raise_quoting_the_value(options: dict, quoted: str) -> None
         synthesize_laugh(typical_laugh(), **options)
 
 
+@pytest.mark.parametrize("wrong", [5000.0, 10.0])
+def test_pitch_in_the_wrong_unit_is_refused(wrong: float) -> None:
+    pitch = np.full(20, 300.0)
+    pitch[7] = wrong
+    request = LaughRequest((Phoneme("a", 0.2),), prosody=Prosody(100.0, pitch, np.full(20, 0.02)))
+    with pytest.raises(SynthesisError, match=rf"pitch={wrong!r} Hz at frame 7"):
+        synthesize_laugh(request)
+
+
 @pytest.mark.parametrize(
     ("options", "quoted"),
     [({"intensity": 1.5}, "intensity=1.5"), ({"rate": 0.0}, "rate=0.0")],
