@@ -138,7 +138,7 @@ def test_praat_reads_what_laughlab_writes(tmp_path: Path, rng: np.random.Generat
     request = _request(rng)
     for form in ("long", "short"):
         path = tmp_path / f"{form}.TextGrid"
-        write_request(request, path, textgrid_format=form)  # type: ignore[arg-type]
+        write_request(request, path, textgrid_format=form)
         grid = parselmouth.read(str(path))
         assert call(grid, "Get number of intervals", 1) == len(request.phonemes)
         assert call(grid, "Get label of interval", 1, 3) == request.labels[2]
@@ -529,11 +529,12 @@ def test_valid_looking_greta(
 ) -> None:
     folder = tmp_path / "greta"
     folder.mkdir(exist_ok=True)
-    for name, values in [
+    files: list[tuple[str, list[int] | list[float]]] = [
         (greta.PHONEMES_FILE, indices),
         (greta.DURATIONS_FILE, frames),
         (greta.PITCH_FILE, pitch),
         (greta.ENERGY_FILE, energy),
-    ]:
-        (folder / name).write_text(" ".join(map(str, values)), encoding="utf-8")
+    ]
+    for name, values in files:
+        (folder / name).write_text(" ".join(str(v) for v in values), encoding="utf-8")
     _read_any(folder)
