@@ -272,7 +272,7 @@ BAD_FILES: list[tuple[str, str | bytes, str]] = [
     ("laugh.TextGrid", GOOD_TEXTGRID.replace('"ne"', '"zz"'), "unknown pseudo-phoneme"),
     ("laugh.TextGrid", GOOD_TEXTGRID.replace("xmin = 0.52", "xmin = 0.5"), "overlapping"),
     ("laugh.TextGrid", GOOD_TEXTGRID.replace("xmin = 0.52", "xmin = 0.6"), "gap before"),
-    ("laugh.TextGrid", GOOD_TEXTGRID.replace("xmax = 0.12", "xmax = nan"), "a number"),
+    ("laugh.TextGrid", GOOD_TEXTGRID.replace("xmax = 0.12", "xmax = nan"), "not finite ('nan')"),
     ("laugh.TextGrid", GOOD_TEXTGRID.replace("IntervalTier", "TextTier"), "a quoted string"),
     ("laugh.TextGrid", GOOD_TEXTGRID + '\n"extra"\n', "unexpected content"),
     ("laugh.TextGrid", GOOD_TEXTGRID.replace('"TextGrid"', '"Pitch 1"'), "not a TextGrid"),
@@ -428,14 +428,17 @@ def test_valid_looking_htk(
     _read_any(path)
 
 
-TIMES = st.lists(
-    st.floats(-1, 700) | st.sampled_from([math.nan, math.inf]), min_size=1, max_size=10
+FINITE_TIMES = st.lists(st.floats(-1, 700), min_size=1, max_size=10)
+TIMES = (
+    FINITE_TIMES
+    | FINITE_TIMES.map(sorted)  # sorted times tile often enough to reach the model
+    | st.lists(st.floats(-1, 700) | st.sampled_from([math.nan, math.inf]), min_size=1)
 )
 
 
 @FUZZ
 @given(
-    times=TIMES | TIMES.map(sorted),  # sorted times tile often enough to reach the model
+    times=TIMES,
     labels=st.lists(LABELS, min_size=1, max_size=10),
     short=st.booleans(),
     cut=st.integers(0, 2000) | st.just(0),
