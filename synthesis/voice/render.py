@@ -196,10 +196,12 @@ def _excitation(
         shimmer=shimmer[on],
         rng=rng,
     )
-    # Calls get breathier as they run out of air; the noise pulses with the glottal flow.
+    # Calls start on a breathy onset and get breathier as they run out of air; the noise
+    # pulses with the glottal flow.
     lengths = np.maximum(np.diff(plan.starts), 1)[plan.segment[on]]
     progress = (on - plan.starts[plan.segment[on]]) / lengths
-    breath = (1.3 - 0.5 * intensity) * (0.6 + 0.9 * progress) * (0.35 + 0.65 * flow)
+    shape = 0.6 + 0.9 * progress + 0.8 * np.clip(1.0 - progress / 0.15, 0.0, 1.0)
+    breath = (1.3 - 0.5 * intensity) * shape * (0.35 + 0.65 * flow)
     # Unvoiced frames of a voiced class are whispered: noise through the same vowel.
     level = np.where(voiced_class > 0, 1.0, noise_level) * (1.0 - voicing)
     active = level > 0

@@ -138,6 +138,17 @@ def test_each_natural_call_rises_then_falls() -> None:
         assert contour[-1] < contour[0]
 
 
+def test_a_new_bout_starts_high_again() -> None:
+    # Two bouts of four calls, separated by an inhalation: F0 falls within each bout.
+    call = (Phoneme("fricative", 0.05), Phoneme("a", 0.12), Phoneme("silence", 0.05))
+    phonemes = (*call * 4, Phoneme("fricative", 0.4), *call * 4)
+    request = LaughRequest(phonemes)
+    means = _call_means(request, natural_prosody(phonemes, intensity=0.8, seed=4))
+    assert means[0] > means[3]
+    assert means[4] > means[7]
+    assert means[4] > 1.2 * means[3]
+
+
 def test_intensity_widens_the_pitch_range_and_raises_loudness() -> None:
     phonemes = typical_laugh().phonemes
     soft = natural_prosody(phonemes, intensity=0.1, seed=2)
