@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Final, Literal
 
 import numpy as np
@@ -168,6 +169,12 @@ def articulation_sos(
     -------
     sos : np.ndarray [shape=(S, 6)]
     """
+    # Every render asks for the same few designs: cache them, hand out copies.
+    return _cached_sos(articulation, float(sample_rate), float(damping)).copy()
+
+
+@lru_cache(maxsize=256)
+def _cached_sos(articulation: Articulation, sample_rate: float, damping: float) -> np.ndarray:
     nyquist_guard = 0.45 * sample_rate
     sections = [
         resonator_sos(f, b * damping, sample_rate)

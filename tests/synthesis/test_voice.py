@@ -96,6 +96,18 @@ def test_a_flat_220_hz_call_measures_220_hz() -> None:
     assert np.median(middle) == pytest.approx(220.0, rel=0.005)
 
 
+@pytest.mark.parametrize("rate", [50.0, 200.0])
+def test_prosody_at_other_frame_rates_is_followed(rate: float) -> None:
+    n_frames = round(0.5 * rate)
+    pitch = np.linspace(450.0, 300.0, n_frames)
+    prosody = Prosody(rate, pitch, np.full(n_frames, 0.02))
+    request = LaughRequest((Phoneme("e", 0.5),), prosody=prosody)
+    samples = synthesize_laugh(request, sample_rate=22050)
+    measured, requested = compared_frames(request, prosody, samples, 22050)
+    assert measured.size > 35
+    np.testing.assert_array_less(np.abs(measured / requested - 1), 0.03)
+
+
 def test_natural_contour_is_followed_and_falls_across_the_bout() -> None:
     request = typical_laugh()
     samples = synthesize_laugh(request, sample_rate=16000, seed=5)
