@@ -29,13 +29,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from synthesis.audio import write_wav
     from synthesis.io import read_request
-    from synthesis.voice import synthesize_laugh
 
     if args.out.suffix.lower() != ".wav":
         raise CommandError(f"{args.out}: --out must end in .wav (got {args.out.suffix!r})")
     if not 8000 <= args.sample_rate <= 192000:
         raise CommandError(f"--sample-rate={args.sample_rate} must be in 8000..192000")
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
+    from synthesis.voice import synthesize_laugh  # after reading: bad input fails fast
+
     samples = synthesize_laugh(request, sample_rate=args.sample_rate, seed=args.seed)
     write_wav(args.out, samples, args.sample_rate)
     print(f"wrote {args.out} ({request.duration:.2f} s, {len(request.phonemes)} phonemes)")
