@@ -197,5 +197,6 @@ def _cached_sos(articulation: Articulation, sample_rate: float, damping: float) 
 
 def is_h(phonemes: Sequence[Phoneme], k: int) -> bool:
     """Whether the fricative at ``k`` is the /h/ onset of a voiced call (see H_MAX_SECONDS)."""
-    following = phonemes[k + 1].label if k + 1 < len(phonemes) else None
-    return phonemes[k].duration < H_MAX_SECONDS and following in VOICED
+    if phonemes[k].label != "fricative" or k + 1 >= len(phonemes):
+        return False
+    return phonemes[k].duration < H_MAX_SECONDS and phonemes[k + 1].label in VOICED

@@ -40,9 +40,12 @@ def natural_prosody(
 ) -> Prosody:
     """The pitch and energy contour a laugh would naturally have over ``phonemes``.
 
-    Each voiced call gets a rising-then-falling F0 arc; across a bout (calls separated by less
-    than :data:`BOUT_GAP_SECONDS`) F0 and energy fall. ``intensity`` widens the pitch range and
-    raises the loudness; ``seed`` varies the calls a little, as a real laugh does.
+    Each voiced call gets a rising-then-falling F0 arc and an energy pulse; across a bout
+    (calls separated by less than :data:`BOUT_GAP_SECONDS` and no inhalation) F0 and energy
+    fall, and each later bout starts a little quieter. /h/ onsets, inhalations, ``ne`` and
+    bursts get noise-level energy; silences and glottal stops none. ``intensity`` widens the
+    pitch range and raises the loudness; ``seed`` varies the calls a little, as a real laugh
+    does.
 
     Parameters
     ----------

@@ -6,7 +6,7 @@ The pipeline, all vectorised over the whole request:
    filter of the call it introduces, a pause keeps the previous one so the tract rings out);
 2. two sources: glottal pulses (on voiced frames of voiced classes), and noise: breath
    pulsed with the glottal flow, /h/ aspiration, whisper or hiss, bursts;
-3. each filter runs once over the stretch where it is used, its input weighted by a smoothed
+3. each filter runs over the stretches where it is used, its input weighted by a smoothed
    mask, so formants glide over ~20 ms between classes instead of switching; noise sees the
    wider formants of an open glottis;
 4. a gain follows the requested energy (frame RMS), measured where the sources are active;
@@ -41,8 +41,9 @@ MAX_F0 = 2000.0
 enough to catch a contour in the wrong unit."""
 GLIDE_SECONDS = 0.02
 """Time over which formants move from one class to the next (coarticulation)."""
-LOUDNESS_WINDOW_SECONDS = 0.02
 LOUDNESS_HOP_SECONDS = 0.005
+"""Step of the loudness stage; its window is a 5-step triangle (25 ms, shorter than Praat's
+32 ms intensity window, so the energy Praat measures back is the one requested)."""
 RING_OUT_SECONDS = 0.02
 """How long the vocal tract may ring into a silence before the output is gated to zero."""
 PEAK_LIMIT = 0.99
@@ -161,7 +162,8 @@ def _plan(request: LaughRequest, n: int, sample_rate: float) -> _Plan:
             articulations.append(ARTICULATIONS[key])
             filters.append(key)
     named = [f for f in filters if f is not None] or ["vowel"]
-    # A silence keeps the tract of the sound before it (the first one, of the sound after).
+    # A silence keeps the tract of the sound before it, so that tract rings out; a leading
+    # silence takes the tract of the first sound.
     previous = named[0]
     for k, name in enumerate(filters):
         previous = name if name is not None else previous
@@ -303,8 +305,8 @@ def _follow_energy(
     hop = max(1, round(LOUDNESS_HOP_SECONDS * sample_rate))
     if n == 0:
         return np.zeros(0)
-    # Block means, then a short triangular average across blocks: a 25 ms window at 5 ms
-    # steps, computed on 1/hop of the samples.
+    # Block means, then a triangle over 5 blocks: a 25 ms window at 5 ms steps, computed on
+    # 1/hop of the samples.
     kernel = np.array([1.0, 2.0, 3.0, 2.0, 1.0]) / 9.0
     power = np.convolve(_block_means(voice**2, hop), kernel, mode="same")
     presence = np.convolve(_block_means(active, hop), kernel, mode="same")
