@@ -170,7 +170,9 @@ def rm_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
 
 
 def factorial_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
-    """The 2 (role) × 2 (expression) repeated-measures ANOVA: rows role, expression, role:expression.
+    """The 2 (role) × 2 (expression) repeated-measures ANOVA, one row per effect.
+
+    Rows: ``role``, ``expression`` and ``role:expression``.
 
     Each effect has one degree of freedom, so F is the square of the paired t of its contrast,
     sphericity holds trivially (ε = 1) and partial η² = F / (F + n − 1).
@@ -236,21 +238,33 @@ def _tie_term(ratings: np.ndarray) -> float:
 
 
 def rm_anova(
-    data: pd.DataFrame, *, dv: str = "rating", within: str = "condition", subject: str = "participant"
+    data: pd.DataFrame,
+    *,
+    dv: str = "rating",
+    within: str = "condition",
+    subject: str = "participant",
 ) -> pd.DataFrame:
     """One-way repeated-measures ANOVA of one item, long format in (see :func:`rm_anova_wide`)."""
     return rm_anova_wide(wide_ratings(data, dv=dv, within=within, subject=subject))
 
 
 def factorial_anova(
-    data: pd.DataFrame, *, dv: str = "rating", within: str = "condition", subject: str = "participant"
+    data: pd.DataFrame,
+    *,
+    dv: str = "rating",
+    within: str = "condition",
+    subject: str = "participant",
 ) -> pd.DataFrame:
     """Role × expression ANOVA of one item, long format in (see :func:`factorial_anova_wide`)."""
     return factorial_anova_wide(wide_ratings(data, dv=dv, within=within, subject=subject))
 
 
 def friedman(
-    data: pd.DataFrame, *, dv: str = "rating", within: str = "condition", subject: str = "participant"
+    data: pd.DataFrame,
+    *,
+    dv: str = "rating",
+    within: str = "condition",
+    subject: str = "participant",
 ) -> pd.DataFrame:
     """Friedman's test of one item, long format in (see :func:`friedman_wide`)."""
     return friedman_wide(wide_ratings(data, dv=dv, within=within, subject=subject))

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 from typing import Final, Literal
 
-CONDITIONS: Final = ("SS", "SL", "LS", "LL")
+CONDITIONS: Final[tuple[str, ...]] = ("SS", "SL", "LS", "LL")
 """The four within-subject conditions: agent Speaks or Listens, then Smiles or Laughs."""
 
-ROLE: Final = {"SS": "speaks", "SL": "speaks", "LS": "listens", "LL": "listens"}
+ROLE: Final[dict[str, str]] = {"SS": "speaks", "SL": "speaks", "LS": "listens", "LL": "listens"}
 """The agent's role in each condition (first letter)."""
 
-EXPRESSION: Final = {"SS": "smiles", "SL": "laughs", "LS": "smiles", "LL": "laughs"}
+EXPRESSION: Final[dict[str, str]] = {"SS": "smiles", "SL": "laughs", "LS": "smiles", "LL": "laughs"}
 """The agent's expression in each condition (second letter)."""
 
-ITEMS: Final = (
+ITEMS: Final[tuple[str, ...]] = (
     "funny",
     "understood",
     "agent_liking",
@@ -26,7 +26,7 @@ ITEMS: Final = (
 )
 """Questionnaire items, in questionnaire order."""
 
-ITEM_LABELS: Final = {
+ITEM_LABELS: Final[dict[str, str]] = {
     "funny": "Funny",
     "understood": "Understood",
     "agent_liking": "Agent riddle liking",
@@ -39,35 +39,62 @@ ITEM_LABELS: Final = {
 }
 """Human-readable item names for tables and plots (the listener wording in the second half)."""
 
-PAIRS: Final = (("SL", "SS"), ("LL", "LS"), ("SS", "LL"), ("SS", "LS"), ("SL", "LS"), ("SL", "LL"))
+PAIRS: Final[tuple[tuple[str, str], ...]] = (
+    ("SL", "SS"),
+    ("LL", "LS"),
+    ("SS", "LL"),
+    ("SS", "LS"),
+    ("SL", "LS"),
+    ("SL", "LL"),
+)
 """The condition pairs (a, b) in the order of the paper's Table 1; differences are a − b."""
 
-TABLE1_COLUMNS: Final = ("agent_liking", "stiff", "warm", "boring", "amusing", "cold")
+TABLE1_COLUMNS: Final[tuple[str, ...]] = (
+    "agent_liking",
+    "stiff",
+    "warm",
+    "boring",
+    "amusing",
+    "cold",
+)
 """The items the paper's Table 1 reports, in its column order."""
 
-REQUIRED_COLUMNS: Final = ("participant", "condition", "item", "rating")
+REQUIRED_COLUMNS: Final[tuple[str, ...]] = ("participant", "condition", "item", "rating")
 """Columns every tidy responses table has."""
 
-OPTIONAL_COLUMNS: Final = ("order", "position", "role", "expression", "riddle", "rt_s", "answered_at")
+OPTIONAL_COLUMNS: Final[tuple[str, ...]] = (
+    "order",
+    "position",
+    "role",
+    "expression",
+    "riddle",
+    "rt_s",
+    "answered_at",
+)
 """Columns a tidy responses table may have after the required ones."""
 
 RATING_MIN: Final = 1
 RATING_MAX: Final = 5
 
 PosthocMethod = Literal["tukey-mv", "tukey-pooled", "holm", "tukey-independent"]
-POSTHOC_METHODS: Final = ("tukey-mv", "tukey-pooled", "holm", "tukey-independent")
+POSTHOC_METHODS: Final[tuple[PosthocMethod, ...]] = (
+    "tukey-mv",
+    "tukey-pooled",
+    "holm",
+    "tukey-independent",
+)
 """Post-hoc methods for the condition pairs; ``tukey-mv`` is the default (see docs/analysis.md)."""
 
-POSTHOC_DESCRIPTIONS: Final = {
+POSTHOC_DESCRIPTIONS: Final[dict[str, str]] = {
     "tukey-mv": (
         "paired differences, each pair with its own error term (t = mean(d) / (sd(d)/√n), "
         "df = n − 1), Tukey-adjusted over the six pairs with the studentized range distribution "
-        "(emmeans model = \"multivariate\", the afex default)"
+        '(emmeans model = "multivariate", the afex default)'
     ),
     "tukey-pooled": (
         "the one-way repeated-measures ANOVA's error term for every pair "
         "(t = diff / √(2·MS_error/n), df = (n − 1)(k − 1)), Tukey-adjusted over the six pairs "
-        "(emmeans model = \"univariate\"); not robust to violations of sphericity"
+        '(emmeans model = "univariate"); not robust to violations of sphericity'
     ),
     "holm": "paired t-tests (df = n − 1), Holm-adjusted over the six pairs",
     "tukey-independent": (

@@ -96,17 +96,17 @@ def plot_condition_means(
         ratings = items[name]
         means, half = within_subject_ci(ratings.ratings)
         colours = [EXPRESSION_COLOURS["smiles" if c[1] == "S" else "laughs"] for c in CONDITIONS]
-        axes.bar(positions, means - RATING_MIN, bottom=RATING_MIN, width=0.8, color=colours,
-                 alpha=0.85)
-        axes.errorbar(positions, means, yerr=half, fmt="none", ecolor="#333333", capsize=4,
-                      linewidth=1.2)
+        axes.bar(
+            positions, means - RATING_MIN, bottom=RATING_MIN, width=0.8, color=colours, alpha=0.85
+        )
+        axes.errorbar(
+            positions, means, yerr=half, fmt="none", ecolor="#333333", capsize=4, linewidth=1.2
+        )
         axes.set_xticks(positions, list(CONDITIONS))
         _style(axes, f"{ITEM_LABELS.get(name, name)}  (n = {ratings.n})")
     for axes in panels[::COLUMNS_PER_ROW]:
         axes.set_ylabel("Mean rating (1–5)")
-    handles = [
-        _patch(colour, f"agent {label}") for label, colour in EXPRESSION_COLOURS.items()
-    ]
+    handles = [_patch(colour, f"agent {label}") for label, colour in EXPRESSION_COLOURS.items()]
     figure.legend(handles=handles, loc="outside lower center", ncols=2, frameon=False)
     figure.suptitle(
         "Condition means with within-subject 95% CIs (Cousineau–Morey)   "
@@ -134,11 +134,20 @@ def plot_interactions(
         for expression, letter, offset in (("smiles", "S", -0.04), ("laughs", "L", 0.04)):
             columns = [CONDITIONS.index(role + letter) for role in ROLE_LABELS]
             x = np.arange(len(ROLE_LABELS)) + offset
-            axes.errorbar(x, means[columns], yerr=half[columns], marker="o", markersize=6,
-                          capsize=4, linewidth=2, color=EXPRESSION_COLOURS[expression],
-                          label=f"agent {expression}")
-        axes.set_xticks(range(len(ROLE_LABELS)), [f"agent {r.lower()}" for r in
-                                                  ROLE_LABELS.values()])
+            axes.errorbar(
+                x,
+                means[columns],
+                yerr=half[columns],
+                marker="o",
+                markersize=6,
+                capsize=4,
+                linewidth=2,
+                color=EXPRESSION_COLOURS[expression],
+                label=f"agent {expression}",
+            )
+        axes.set_xticks(
+            range(len(ROLE_LABELS)), [f"agent {r.lower()}" for r in ROLE_LABELS.values()]
+        )
         axes.set_xlim(-0.4, len(ROLE_LABELS) - 0.6)
         _style(axes, f"{ITEM_LABELS.get(name, name)}  (n = {ratings.n})")
     for axes in panels[::COLUMNS_PER_ROW]:

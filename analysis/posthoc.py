@@ -8,10 +8,11 @@ check (Wilcoxon signed-rank, Holm-adjusted). Pairs come in Table 1's order
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import pandas as pd
 from scipy import stats
-from statsmodels.stats.multicomp import pairwise_tukeyhsd
 from statsmodels.stats.multitest import multipletests
 
 from analysis.anova import _check_matrix, rm_anova_wide, wide_ratings
@@ -76,6 +77,7 @@ def tukey_p(t: np.ndarray, df: float | np.ndarray, k: int = _K) -> np.ndarray:
 
 def _frame(
     ratings: np.ndarray,
+    *,
     se: np.ndarray,
     statistic: np.ndarray,
     df: np.ndarray,
@@ -121,7 +123,9 @@ def tukey_mv_wide(ratings: np.ndarray) -> pd.DataFrame:
     ratings = _check_matrix(ratings)
     _, se, t, df = _paired(ratings)
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
-    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, tukey_p(t, df))
+    return _frame(
+        ratings, se=se, statistic=t, df=np.full(len(PAIRS), df), p_unc=p_unc, p_adj=tukey_p(t, df)
+    )
 
 
 def tukey_pooled_wide(ratings: np.ndarray) -> pd.DataFrame:
@@ -135,7 +139,9 @@ def tukey_pooled_wide(ratings: np.ndarray) -> pd.DataFrame:
     t = _t_ratio(diff, se)
     df = float((n - 1) * (k - 1))
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
-    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, tukey_p(t, df))
+    return _frame(
+        ratings, se=se, statistic=t, df=np.full(len(PAIRS), df), p_unc=p_unc, p_adj=tukey_p(t, df)
+    )
 
 
 def holm_wide(ratings: np.ndarray) -> pd.DataFrame:
@@ -144,30 +150,30 @@ def holm_wide(ratings: np.ndarray) -> pd.DataFrame:
     _, se, t, df = _paired(ratings)
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
     p_adj = multipletests(p_unc, method="holm")[1]
-    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, p_adj)
+    return _frame(ratings, se=se, statistic=t, df=np.full(len(PAIRS), df), p_unc=p_unc, p_adj=p_adj)
 
 
 def tukey_independent_wide(ratings: np.ndarray) -> pd.DataFrame:
-    """Tukey HSD as if the conditions were independent groups (statsmodels ``pairwise_tukeyhsd``).
+    """Tukey HSD as if the conditions were independent groups.
 
     Wrong for repeated measures (it ignores the pairing); kept to compare with papers that did
-    this.
+    this. The numbers are those of statsmodels' ``pairwise_tukeyhsd`` and R's ``TukeyHSD`` on
+    ``aov(rating ~ condition)`` (both tested), computed here directly because
+    ``pairwise_tukeyhsd`` also searches a critical value that the table does not use, which
+    costs more than the rest of the analysis.
     """
     ratings = _check_matrix(ratings)
     n, k = ratings.shape
-    groups = np.repeat(np.arange(k), n)
-    result = pairwise_tukeyhsd(ratings.T.ravel(), groups)
-    # statsmodels orders its pairs (i, j), i < j, with meandiff = mean(j) − mean(i)
-    order = {pair: row for row, pair in enumerate(zip(*np.triu_indices(k, 1), strict=True))}
-    rows = [order[(min(i, j), max(i, j))] for i, j in _PAIR_INDEX]
-    se = np.asarray(result.std_pairs, dtype=float)[rows] * np.sqrt(2.0)
+    df = float(n * k - k)
+    mse = float(np.sum((ratings - ratings.mean(axis=0)) ** 2) / df)
     means = ratings.mean(axis=0)
     diff = means[_PAIR_INDEX[:, 0]] - means[_PAIR_INDEX[:, 1]]
+    se = np.full(len(PAIRS), np.sqrt(2.0 * mse / n))
     t = _t_ratio(diff, se)
-    df = float(result.df_total)
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
-    p_adj = np.clip(np.asarray(result.pvalues, dtype=float)[rows], 0.0, 1.0)
-    return _frame(ratings, se, t, np.full(len(PAIRS), df), p_unc, p_adj)
+    return _frame(
+        ratings, se=se, statistic=t, df=np.full(len(PAIRS), df), p_unc=p_unc, p_adj=tukey_p(t, df)
+    )
 
 
 def pairwise_wilcoxon_wide(ratings: np.ndarray) -> pd.DataFrame:
@@ -192,10 +198,10 @@ def pairwise_wilcoxon_wide(ratings: np.ndarray) -> pd.DataFrame:
         ).pvalue
     p_adj = multipletests(p_unc, method="holm")[1]
     nan = np.full(len(PAIRS), np.nan)
-    return _frame(ratings, nan, statistic, nan, p_unc, p_adj)
+    return _frame(ratings, se=nan, statistic=statistic, df=nan, p_unc=p_unc, p_adj=p_adj)
 
 
-def _wilcoxon_method(nonzero: np.ndarray) -> str:
+def _wilcoxon_method(nonzero: np.ndarray) -> Literal["exact", "approx"]:
     """R's choice: exact below 50 differences without ties, else the normal approximation."""
     has_ties = np.unique(np.abs(nonzero)).size < nonzero.size
     return "exact" if nonzero.size < 50 and not has_ties else "approx"
@@ -229,7 +235,11 @@ def pairwise_posthoc(
 
 
 def pairwise_wilcoxon(
-    data: pd.DataFrame, *, dv: str = "rating", within: str = "condition", subject: str = "participant"
+    data: pd.DataFrame,
+    *,
+    dv: str = "rating",
+    within: str = "condition",
+    subject: str = "participant",
 ) -> pd.DataFrame:
     """Pairwise Wilcoxon tests of one item, long format in (see :func:`pairwise_wilcoxon_wide`)."""
     return pairwise_wilcoxon_wide(wide_ratings(data, dv=dv, within=within, subject=subject))

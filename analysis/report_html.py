@@ -6,6 +6,8 @@ import base64
 import html
 import math
 from collections.abc import Mapping
+from types import SimpleNamespace
+from typing import Any
 
 import pandas as pd
 
@@ -77,7 +79,9 @@ def _disagreements(study: StudyAnalysis) -> str:
     for item in study.table1.columns:
         result = study.items[item]
         chosen = result.posthoc[study.posthoc_method]
-        for (_, t_row), (_, w_row) in zip(chosen.iterrows(), result.wilcoxon.iterrows(), strict=True):
+        for (_, t_row), (_, w_row) in zip(
+            chosen.iterrows(), result.wilcoxon.iterrows(), strict=True
+        ):
             if bool(t_row["stars"]) != bool(w_row["stars"]):
                 lines.append(
                     f"{_label(item)}, {t_row['a']}-{t_row['b']}: p = {_p(t_row['p_adj'])} "
@@ -89,21 +93,49 @@ def _disagreements(study: StudyAnalysis) -> str:
     return f'<p class="note">Cells where the Wilcoxon tests disagree:</p><ul>{items}</ul>\n'
 
 
+def _records(frame: pd.DataFrame) -> list[Any]:
+    return [
+        SimpleNamespace(**{str(k): v for k, v in row.items()}) for row in frame.to_dict("records")
+    ]
+
+
 def _anova_section(anova: pd.DataFrame) -> str:
     oneway = anova[anova["source"] == "condition"]
     rows = [
-        [_label(r.item), str(r.n), f"F({r.df1:g}, {r.df2:g}) = {r.F:.2f}", _p(r.p),
-         _number(r.np2, 3), _number(r.mauchly_W, 3), _p(r.mauchly_p), _number(r.eps_gg, 3),
-         _p(r.p_gg), f"{r.friedman_chi2:.2f}", _p(r.friedman_p), _number(r.kendall_W, 3)]
-        for r in oneway.itertuples()
+        [
+            _label(r.item),
+            str(r.n),
+            f"F({r.df1:g}, {r.df2:g}) = {r.F:.2f}",
+            _p(r.p),
+            _number(r.np2, 3),
+            _number(r.mauchly_W, 3),
+            _p(r.mauchly_p),
+            _number(r.eps_gg, 3),
+            _p(r.p_gg),
+            f"{r.friedman_chi2:.2f}",
+            _p(r.friedman_p),
+            _number(r.kendall_W, 3),
+        ]
+        for r in _records(oneway)
     ]
-    header = ["Item", "n", "F", "p", "η²p", "Mauchly W", "p (W)", "ε GG", "p GG",
-              "Friedman χ²(3)", "p", "Kendall W"]
+    header = [
+        "Item",
+        "n",
+        "F",
+        "p",
+        "η²p",
+        "Mauchly W",
+        "p (W)",
+        "ε GG",
+        "p GG",
+        "Friedman χ²(3)",
+        "p",
+        "Kendall W",
+    ]
     factorial = anova[anova["source"] != "condition"]
     rows2 = [
-        [_label(r.item), str(r.source), f"F(1, {r.df2:g}) = {r.F:.2f}", _p(r.p),
-         _number(r.np2, 3)]
-        for r in factorial.itertuples()
+        [_label(r.item), str(r.source), f"F(1, {r.df2:g}) = {r.F:.2f}", _p(r.p), _number(r.np2, 3)]
+        for r in _records(factorial)
     ]
     return (
         "<h2>Repeated-measures ANOVA and Friedman test per item</h2>\n"
@@ -120,16 +152,24 @@ def _posthoc_section(posthoc: pd.DataFrame, chosen: str) -> str:
     ).reset_index()
     diffs = posthoc[posthoc["method"] == chosen].set_index(["item", "a", "b"])["diff"]
     rows = [
-        [_label(str(r["item"])), f"{r['a']}-{r['b']}",
-         f"{diffs[(r['item'], r['a'], r['b'])]:+.2f}", *(_p(r[m]) for m in methods)]
+        [
+            _label(str(r["item"])),
+            f"{r['a']}-{r['b']}",
+            f"{diffs[(r['item'], r['a'], r['b'])]:+.2f}",
+            *(_p(r[m]) for m in methods),
+        ]
         for _, r in wide.iterrows()
     ]
-    header = ["Item", "Pair", "diff (a − b)", *(f"p {m}" + (" ★" if m == chosen else "")
-                                                for m in methods)]
+    header = [
+        "Item",
+        "Pair",
+        "diff (a − b)",
+        *(f"p {m}" + (" ★" if m == chosen else "") for m in methods),
+    ]
     return (
         "<h2>Post-hoc comparisons: adjusted p by every method</h2>\n"
-        f'<p class="note">★ marks the method of Table 1. Full statistics (SE, t or V, df, '
-        f"unadjusted p) are in <code>posthoc.csv</code>.</p>\n"
+        '<p class="note">★ marks the method of Table 1. Full statistics (SE, t or V, df, '
+        "unadjusted p) are in <code>posthoc.csv</code>.</p>\n"
         + _table(header, rows, text_columns=2)
     )
 
@@ -141,8 +181,7 @@ def _exclusions_section(study: StudyAnalysis) -> str:
         return heading + "<p>No participant was left out of any item.</p>\n"
     rows = [[_label(e.item), e.participant, e.reason] for e in exclusions]
     return (
-        heading
-        + f"<p>{len(exclusions)} participant–item exclusion(s): each participant below was "
+        heading + f"<p>{len(exclusions)} participant–item exclusion(s): each participant below was "
         "left out of that item's analysis only.</p>\n"
         + _table(["Item", "Participant", "Reason"], rows, text_columns=3)
     )
@@ -152,7 +191,9 @@ def _figures(figures: Mapping[str, bytes]) -> str:
     parts = ["<h2>Plots</h2>\n"]
     for name, data in figures.items():
         encoded = base64.b64encode(data).decode("ascii")
-        parts.append(f'<p><img alt="{html.escape(name)}" src="data:image/png;base64,{encoded}"></p>\n')
+        parts.append(
+            f'<p><img alt="{html.escape(name)}" src="data:image/png;base64,{encoded}"></p>\n'
+        )
     return "".join(parts)
 
 
@@ -168,14 +209,19 @@ def render_html(
     counts = ", ".join(f"{_label(i)} {r.n}" for i, r in study.items.items())
     origin = f" from <code>{html.escape(source)}</code>" if source else ""
     return (
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         f"<title>Riddle study: analysis</title>\n<style>{STYLE}</style>\n</head>\n<body>\n"
         "<h1>Riddle study: analysis report</h1>\n"
         f"<p>{len(study.participants)} participants{origin}. Complete cases per item: "
         f"{html.escape(counts)}.</p>\n"
-        "<h2>Method</h2>\n" + method_statement(study)
-        + "<h2>Table 1</h2>\n" + to_html(study.table1) + _disagreements(study)
-        + _anova_section(anova) + _posthoc_section(posthoc, study.posthoc_method)
-        + _figures(figures) + _exclusions_section(study)
-        + "<p class=\"note\">Generated by <code>laughlab analyze</code>.</p>\n</body>\n</html>\n"
+        "<h2>Method</h2>\n"
+        + method_statement(study)
+        + "<h2>Table 1</h2>\n"
+        + to_html(study.table1)
+        + _disagreements(study)
+        + _anova_section(anova)
+        + _posthoc_section(posthoc, study.posthoc_method)
+        + _figures(figures)
+        + _exclusions_section(study)
+        + '<p class="note">Generated by <code>laughlab analyze</code>.</p>\n</body>\n</html>\n'
     )

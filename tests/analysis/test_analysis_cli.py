@@ -1,0 +1,102 @@
+"""``laughlab analyze``: the files, the JSON document and one-line errors on bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from app.cli import main
+
+LAUGHLAB = Path(sys.executable).with_name("laughlab")
+
+
+@pytest.fixture(scope="module")
+def small_csv(study_csv: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Two items of the fixture study (one with an exclusion): quick to analyse."""
+    lines = study_csv.read_text(encoding="utf-8").splitlines()
+    kept = [lines[0]] + [line for line in lines[1:] if line.split(",")[2] in ("funny", "cold")]
+    path = tmp_path_factory.mktemp("small") / "small.csv"
+    path.write_text("\n".join(kept) + "\n", encoding="utf-8")
+    return path
+
+
+def test_writes_report_and_prints_table1(
+    small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    status = main(["analyze", str(small_csv), "--out", str(tmp_path / "out")])
+    assert status == 0
+    shown = capsys.readouterr().out
+    assert shown.startswith("| Conditions | Cold |\n|---|---|\n| SL-SS | n.s. |\n| LL-LS | LS*** |")
+    assert "stars: tukey-mv; 1 participant-item exclusion(s)" in shown
+    assert (tmp_path / "out" / "report.html").is_file()
+    assert (tmp_path / "out" / "table1.tex").is_file()
+
+
+def test_json_output(small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    status = main(
+        ["analyze", str(small_csv), "--out", str(tmp_path), "--posthoc", "holm", "--json"]
+    )
+    assert status == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["posthoc_method"] == "holm"
+    assert set(document) == {"posthoc_method", "items", "table1"}
+    assert document["items"]["cold"]["n"] == 23
+    assert document["table1"]["rows"][0]["pair"] == "SL-SS"
+
+
+def test_columns_option(
+    small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    main(["analyze", str(small_csv), "--out", str(tmp_path), "--json", "--columns", "funny,cold"])
+    assert json.loads(capsys.readouterr().out)["table1"]["columns"] == ["funny", "cold"]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("participant,condition,item\nP1,SS,warm\n", "missing column(s) rating"),
+        ("participant,condition,item,rating\nP1,SX,warm,3\n", "line 2: condition='SX'"),
+        ("participant,condition,item,rating\nP1,SS,warm,6\n", "line 2: rating=6"),
+        (
+            "participant,condition,item,rating\nP1,SS,warm,3\nP1,SS,warm,4\n",
+            "line 2: duplicated answer",
+        ),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(
+    tmp_path: Path, text: str, message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = tmp_path / "bad.csv"
+    data.write_text(text, encoding="utf-8")
+    assert main(["analyze", str(data), "--out", str(tmp_path / "out")]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"laughlab: error: {data}")
+    assert message in lines[0]
+
+
+def test_console_script_error_has_no_traceback(tmp_path: Path) -> None:
+    data = tmp_path / "bad.csv"
+    data.write_text("participant,condition,item,rating\nP1,SS,warm,9\n", encoding="utf-8")
+    result = subprocess.run(
+        [str(LAUGHLAB), "analyze", str(data), "--out", str(tmp_path / "out")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 2
+    assert result.stderr == (
+        f"laughlab: error: {data} line 2: rating=9 is not an integer from 1 to 5\n"
+    )
+
+
+def test_unknown_column_option(
+    small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    status = main(["analyze", str(small_csv), "--out", str(tmp_path), "--columns", "hot"])
+    assert status == 2
+    assert "laughlab: error: Table 1 column(s) 'hot' not in the data" in capsys.readouterr().err
