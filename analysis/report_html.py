@@ -99,49 +99,50 @@ def _records(frame: pd.DataFrame) -> list[Any]:
     ]
 
 
+ANOVA_HEADER = (
+    "Item",
+    "n",
+    "F",
+    "p",
+    "η²p",
+    "Mauchly W",
+    "p (W)",
+    "ε GG",
+    "p GG",
+    "Friedman χ²(3)",
+    "p",
+    "Kendall W",
+)
+
+
+def _anova_row(r: Any) -> list[str]:
+    return [
+        _label(r.item),
+        str(r.n),
+        f"F({r.df1:g}, {r.df2:g}) = {r.F:.2f}",
+        _p(r.p),
+        _number(r.np2, 3),
+        _number(r.mauchly_W, 3),
+        _p(r.mauchly_p),
+        _number(r.eps_gg, 3),
+        _p(r.p_gg),
+        f"{r.friedman_chi2:.2f}",
+        _p(r.friedman_p),
+        _number(r.kendall_W, 3),
+    ]
+
+
 def _anova_section(anova: pd.DataFrame) -> str:
-    oneway = anova[anova["source"] == "condition"]
-    rows = [
-        [
-            _label(r.item),
-            str(r.n),
-            f"F({r.df1:g}, {r.df2:g}) = {r.F:.2f}",
-            _p(r.p),
-            _number(r.np2, 3),
-            _number(r.mauchly_W, 3),
-            _p(r.mauchly_p),
-            _number(r.eps_gg, 3),
-            _p(r.p_gg),
-            f"{r.friedman_chi2:.2f}",
-            _p(r.friedman_p),
-            _number(r.kendall_W, 3),
-        ]
-        for r in _records(oneway)
-    ]
-    header = [
-        "Item",
-        "n",
-        "F",
-        "p",
-        "η²p",
-        "Mauchly W",
-        "p (W)",
-        "ε GG",
-        "p GG",
-        "Friedman χ²(3)",
-        "p",
-        "Kendall W",
-    ]
-    factorial = anova[anova["source"] != "condition"]
-    rows2 = [
+    rows = [_anova_row(r) for r in _records(anova[anova["source"] == "condition"])]
+    factorial = [
         [_label(r.item), str(r.source), f"F(1, {r.df2:g}) = {r.F:.2f}", _p(r.p), _number(r.np2, 3)]
-        for r in _records(factorial)
+        for r in _records(anova[anova["source"] != "condition"])
     ]
     return (
         "<h2>Repeated-measures ANOVA and Friedman test per item</h2>\n"
-        + _table(header, rows)
+        + _table(list(ANOVA_HEADER), rows)
         + "<h2>Supplement: 2 (role) × 2 (expression) ANOVA</h2>\n"
-        + _table(["Item", "Effect", "F", "p", "η²p"], rows2, text_columns=2)
+        + _table(["Item", "Effect", "F", "p", "η²p"], factorial, text_columns=2)
     )
 
 
