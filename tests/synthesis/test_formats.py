@@ -122,7 +122,7 @@ def test_unknown_suffix_and_bad_files_are_clear_errors(
         write_animation(animation, tmp_path / "a.xyz")
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"PK\x03\x04 truncated")
-    with pytest.raises(SynthesisError, match="bad.npz"):
+    with pytest.raises(SynthesisError, match=r"bad\.npz"):
         read_animation(bad)
     fap = tmp_path / "bad.fap"
     fap.write_text("2.1 x 25 3\n0 1\n0 5\n")

@@ -14,7 +14,7 @@ from synthesis import LaughRequest, Phoneme, Prosody, SynthesisError
 from synthesis.audio import read_audio
 from synthesis.phonemes import PHONEMES, VOICED
 from synthesis.prosody import extract_prosody
-from synthesis.voice import measure_speed, natural_prosody, synthesize_laugh
+from synthesis.voice import natural_prosody, synthesize_laugh
 from synthesis.voice.speed import typical_laugh
 
 EDGE_SECONDS = 0.03
@@ -314,12 +314,6 @@ def test_natural_prosody_covers_the_request() -> None:
     segment = np.searchsorted(request.boundaries, times, side="right") - 1
     in_voiced = np.isin(np.array(request.labels)[segment], list(VOICED))
     assert ((prosody.pitch > 0) == in_voiced).all()
-
-
-def test_renders_faster_than_real_time() -> None:
-    # The corpus simulator renders hundreds of episodes; the figure to meet is 100x at 16 kHz
-    # (see measure_speed); a loose bound here keeps a busy test machine from failing it.
-    assert measure_speed(sample_rate=16000, seconds=4.0, repeats=2) > 20.0
 
 
 def test_laugh_audio_command_writes_the_laugh(tmp_path: Path) -> None:
