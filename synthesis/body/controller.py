@@ -1,0 +1,199 @@
+"""Torso and shoulder motion driven by the synthesized head pitch (the paper, section 4.3).
+
+Two PD controllers (:mod:`synthesis.body.gains`) follow targets set by the head pitch ``h``:
+
+- torso: target ``torso_share · h``, the total forward bend of the spine, shared out as
+  vt3 40 %, vt6 30 %, vt10 20 %, vl2 10 % (the upper spine moves most, as in a laughing bow);
+- shoulders: target ``shoulder_gain · |ḣ|`` (ḣ by backward difference): each exhalation
+  pulse moves the head and shakes both shoulders up; the raise (clavicle roll) goes 60 % to
+  the sternoclavicular and 40 % to the acromioclavicular joints.
+
+Perlin noise (:mod:`synthesis.body.noise`) moves the torso on its three axes: yaw and roll sway
+by up to ``noise_amplitude``; pitch is modulated by ``1 + noise_relative · n(t)`` rather than
+offset, so the torso never bends against the head (the paper found no case of torso and head
+going opposite ways).
+
+The neck ``vc4`` takes the opposite of the total torso rotation and ``skullbase`` stays 0: a
+renderer that composes the chain spine → vc4 → skullbase and applies ``head_pitch/yaw/roll``
+at the skull base shows the head at the rotation the corpus measured (relative to the room,
+not to the bending chest). The arm joints ``l/r_shoulder`` are not driven (0).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Final
+
+import numpy as np
+
+from synthesis.body.gains import DEFAULT_GAINS, PDGains, discretise
+from synthesis.body.noise import PerlinNoise1D
+from synthesis.errors import SynthesisError
+from synthesis.faps import AXES, BODY_JOINTS, body_channels
+from synthesis.model import Track
+
+TORSO_WEIGHTS: Final[dict[str, float]] = {"vt3": 0.4, "vt6": 0.3, "vt10": 0.2, "vl2": 0.1}
+CLAVICLE_WEIGHTS: Final[dict[str, float]] = {
+    "l_sternoclavicular": 0.6,
+    "r_sternoclavicular": 0.6,
+    "l_acromioclavicular": 0.4,
+    "r_acromioclavicular": 0.4,
+}
+BODY_CHANNELS: Final[tuple[str, ...]] = body_channels()
+_NOISE_BLOCK: Final[int] = 256
+"""Frames of noise the live controller prepares at once."""
+
+
+def _column(joint: str, axis: str) -> int:
+    return BODY_JOINTS.index(joint) * len(AXES) + AXES.index(axis)
+
+
+class _Follower:
+    """One PD controller advanced one frame at a time (plain floats: fast and reproducible)."""
+
+    __slots__ = ("a11", "a12", "a21", "a22", "b1", "b2", "position", "velocity")
+
+    def __init__(self, kp: float, kd: float, fps: float, start: float = 0.0) -> None:
+        transition, gain = discretise(kp, kd, fps)
+        self.a11, self.a12 = float(transition[0, 0]), float(transition[0, 1])
+        self.a21, self.a22 = float(transition[1, 0]), float(transition[1, 1])
+        self.b1, self.b2 = float(gain[0]), float(gain[1])
+        self.position, self.velocity = start, 0.0
+
+    def advance(self, target: float) -> float:
+        position = self.a11 * self.position + self.a12 * self.velocity + self.b1 * target
+        self.velocity = self.a21 * self.position + self.a22 * self.velocity + self.b2 * target
+        self.position = position
+        return position
+
+
+def _noise(generators: list[PerlinNoise1D], times: np.ndarray, frequency: float) -> np.ndarray:
+    """Perlin noise per torso axis (pitch, yaw, roll) at ``times`` [shape=(T, 3)]."""
+    return np.column_stack([g(times * frequency) for g in generators])
+
+
+def _mixing() -> np.ndarray:
+    """Maps (torso pitch, yaw, roll, shoulder raise) to the 36 body channels [shape=(4, 36)].
+
+    Each channel gets one weighted term, so the product is exact whatever the BLAS does.
+    """
+    mixing = np.zeros((len(AXES) + 1, len(BODY_CHANNELS)))
+    for row, axis in enumerate(AXES):
+        for joint, weight in TORSO_WEIGHTS.items():
+            mixing[row, _column(joint, axis)] = weight
+        mixing[row, _column("vc4", axis)] = -1.0
+    for joint, weight in CLAVICLE_WEIGHTS.items():
+        mixing[len(AXES), _column(joint, "roll")] = weight
+    return mixing
+
+
+_MIXING: Final[np.ndarray] = _mixing()
+
+
+def _assemble(
+    torso: np.ndarray, shoulder: np.ndarray, noise: np.ndarray, gains: PDGains
+) -> np.ndarray:
+    """Body channel values [shape=(T, 36)] from the controller outputs [shape=(T,)]."""
+    rotation = np.column_stack(
+        [
+            torso * (1.0 + gains.noise_relative * noise[:, 0]),
+            gains.noise_amplitude * noise[:, 1],
+            gains.noise_amplitude * noise[:, 2],
+            shoulder,
+        ]
+    )
+    return rotation @ _MIXING
+
+
+def _check_fps(fps: float) -> float:
+    rate = float(fps)
+    if not math.isfinite(rate) or rate <= 0:
+        raise SynthesisError(f"fps={fps!r} must be > 0")
+    return rate
+
+
+class BodyController:
+    """The live form of :func:`torso_and_shoulders`: one head pitch in, one body frame out.
+
+    ``step`` called on ``h[0], h[1], ...`` returns exactly the rows of
+    ``torso_and_shoulders(h, fps=fps, gains=gains, seed=seed).values``.
+    """
+
+    __slots__ = ("_block", "_block_start", "_frame", "_generators", "_previous", "_shoulder",
+                 "_torso", "fps", "gains")  # fmt: skip
+
+    def __init__(self, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0) -> None:
+        self.fps = _check_fps(fps)
+        self.gains = gains
+        self._generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
+        self._torso = _Follower(gains.torso_kp, gains.torso_kd, self.fps)
+        self._shoulder = _Follower(gains.shoulder_kp, gains.shoulder_kd, self.fps)
+        self._previous: float | None = None
+        self._frame = 0
+        self._block = np.zeros((0, len(AXES)))
+        self._block_start = 0
+
+    @property
+    def frame(self) -> int:
+        """Frames emitted so far."""
+        return self._frame
+
+    def step(self, head_pitch_value: float) -> np.ndarray:
+        """The body channels [shape=(36,)] for the next frame, given its head pitch (rad)."""
+        head = float(head_pitch_value)
+        if not math.isfinite(head):
+            raise SynthesisError(f"head pitch {head_pitch_value!r} at frame {self._frame}")
+        if self._previous is None:
+            self._torso.position = self.gains.torso_share * head
+            self._previous = head
+        speed = abs((head - self._previous) * self.fps)
+        self._previous = head
+        torso = self._torso.advance(self.gains.torso_share * head)
+        shoulder = self._shoulder.advance(self.gains.shoulder_gain * speed)
+        offset = self._frame - self._block_start
+        if offset >= len(self._block):
+            self._block_start, offset = self._frame, 0
+            frames = np.arange(self._frame, self._frame + _NOISE_BLOCK)
+            self._block = _noise(self._generators, frames / self.fps, self.gains.noise_frequency)
+        self._frame += 1
+        noise = self._block[offset : offset + 1]
+        return _assemble(np.array([torso]), np.array([shoulder]), noise, self.gains)[0]
+
+
+def torso_and_shoulders(
+    head_pitch: np.ndarray, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0
+) -> Track:
+    """Torso and shoulder joint rotations following ``head_pitch`` (see the module notes).
+
+    Parameters
+    ----------
+    head_pitch : np.ndarray [shape=(T,)]
+        Head pitch per frame (rad, positive = nod down).
+    fps : float
+    gains : PDGains
+    seed : int
+        Seeds the Perlin noise.
+
+    Returns
+    -------
+    Track
+        ``synthesis.faps.body_channels()`` (36, rad) [shape=(T, 36)].
+    """
+    rate = _check_fps(fps)
+    head = np.asarray(head_pitch, dtype=np.float64)
+    if head.ndim != 1 or not np.all(np.isfinite(head)):
+        raise SynthesisError(f"head_pitch must be a finite 1-D array, got shape {head.shape}")
+    torso_targets = gains.torso_share * head
+    speeds = np.abs(np.diff(head, prepend=head[:1]) * rate)
+    torso_follower = _Follower(
+        gains.torso_kp, gains.torso_kd, rate, float(torso_targets[0]) if head.size else 0.0
+    )
+    shoulder_follower = _Follower(gains.shoulder_kp, gains.shoulder_kd, rate)
+    torso = np.array([torso_follower.advance(u) for u in torso_targets.tolist()])
+    shoulder = np.array(
+        [shoulder_follower.advance(gains.shoulder_gain * s) for s in speeds.tolist()]
+    )
+    generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
+    noise = _noise(generators, np.arange(head.size) / rate, gains.noise_frequency)
+    values = _assemble(torso, shoulder, noise, gains)
+    return Track.from_names(rate, BODY_CHANNELS, ["rad"] * len(BODY_CHANNELS), values)

@@ -1,0 +1,190 @@
+"""Choosing one library segment per pseudo-phoneme: exact Viterbi, the paper's greedy, random.
+
+Viterbi is the exact minimum of eq. 4 by dynamic programming. With ``c_k(j)`` the cheapest
+cost of a sequence ending in candidate ``j`` of phoneme ``k``::
+
+    c_k(j) = γ C_dur(d_j, d(p_k)) + min_i [c_{k−1}(i) + (1 − γ) ‖last_i − first_j‖²]
+
+The inner minimum over all pairs is one matrix product per phoneme: with
+‖a − b‖² = ‖a‖² + ‖b‖² − 2a·b, the term to minimise over ``i`` is
+``c_{k−1}(i) + w‖a_i‖² − 2w a_i·b_j`` (``w = 1 − γ``), and ``w‖b_j‖²`` is added after.
+Candidates are processed in column blocks so memory stays bounded for any library size.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Final, Literal
+
+import numpy as np
+
+from synthesis.errors import SynthesisError
+from synthesis.headbrow.costs import check_gamma, duration_cost, sequence_costs, total_cost
+from synthesis.headbrow.library import ClassView, SegmentLibrary
+from synthesis.model import LaughRequest
+
+Method = Literal["viterbi", "greedy", "random"]
+METHODS: Final[tuple[str, ...]] = ("viterbi", "greedy", "random")
+
+DEFAULT_GAMMA: Final[float] = 0.9
+"""Weight of the duration cost in eq. 4 (continuity gets 1 − γ); see docs/head-brow-body.md.
+
+In normalised units a typical join between unrelated segments costs ~2 per channel (~20 for 11
+channels) while a good one costs < 1, and a duration error of 0.1 s costs 0.105. γ = 0.9 makes
+0.1 s of stretching worth about one unit of join distance: the held-out evaluation on the
+default corpus shows it keeps the duration error near its minimum while cutting the join jump
+most of the way to its γ → 0 value.
+"""
+
+_BLOCK_ENTRIES: Final[int] = 1 << 21
+"""Most entries of one pairwise cost block (16 MiB of float64)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Selection:
+    """The chosen segments for a request and their cost under eq. 4.
+
+    Attributes
+    ----------
+    indices : tuple of int [shape=(K,)]
+        Library segment chosen for each phoneme.
+    cost : float
+        Eq. 4 for this sequence.
+    duration_costs : tuple of float [shape=(K,)]
+        ``C_dur(d(s_u), d(p_u))`` (eq. 7, unweighted).
+    continuity_costs : tuple of float [shape=(K − 1,)]
+        ``C_cont(s_{u−1}, s_u)`` (eq. 8, unweighted, normalised units).
+    gamma : float
+    method : str
+    """
+
+    indices: tuple[int, ...]
+    cost: float
+    duration_costs: tuple[float, ...]
+    continuity_costs: tuple[float, ...]
+    gamma: float
+    method: str
+
+    @property
+    def duration_cost(self) -> float:
+        """Eq. 5 without γ: the summed duration costs."""
+        return float(sum(self.duration_costs))
+
+    @property
+    def continuity_cost(self) -> float:
+        """Eq. 6 without 1 − γ: the summed continuity costs."""
+        return float(sum(self.continuity_costs))
+
+
+def select_segments(
+    library: SegmentLibrary,
+    request: LaughRequest,
+    *,
+    gamma: float = DEFAULT_GAMMA,
+    method: Method = "viterbi",
+    seed: int = 0,
+) -> Selection:
+    """Choose one segment per phoneme of ``request``.
+
+    Parameters
+    ----------
+    library : SegmentLibrary
+    request : LaughRequest
+    gamma : float
+        In [0, 1]: weight of the duration cost (eq. 5) against continuity (eq. 6).
+    method : {"viterbi", "greedy", "random"}
+        ``viterbi``: the exact minimum of eq. 4. ``greedy``: the paper's left-to-right local
+        choice. ``random``: a uniform draw per phoneme (a baseline).
+    seed : int
+        Seeds ``random``; the other methods are deterministic.
+
+    Returns
+    -------
+    Selection
+    """
+    weight = check_gamma(gamma)
+    if method not in METHODS:
+        raise SynthesisError(f"selection method {method!r} is not one of {', '.join(METHODS)}")
+    views = [library.view(label) for label in request.labels]
+    durations = np.array([p.duration for p in request.phonemes])
+    if method == "viterbi":
+        local = _viterbi(views, durations, weight)
+    elif method == "greedy":
+        local = _greedy(views, durations, weight)
+    else:
+        generator = np.random.default_rng(seed)
+        local = [int(generator.integers(v.indices.size)) for v in views]
+    indices = tuple(int(v.indices[j]) for v, j in zip(views, local, strict=True))
+    dur, cont = sequence_costs(library, indices, durations)
+    return Selection(
+        indices=indices,
+        cost=total_cost(dur, cont, weight),
+        duration_costs=tuple(dur.tolist()),
+        continuity_costs=tuple(cont.tolist()),
+        gamma=weight,
+        method=method,
+    )
+
+
+def _greedy(views: list[ClassView], durations: np.ndarray, gamma: float) -> list[int]:
+    """Left to right, each segment minimising γ C_dur + (1 − γ) C_cont to the previous one."""
+    chosen: list[int] = []
+    previous: np.ndarray | None = None
+    for view, wanted in zip(views, durations, strict=True):
+        local = gamma * duration_cost(view.durations, wanted)
+        if previous is not None:
+            difference = view.first - previous
+            local = local + (1.0 - gamma) * np.einsum("ij,ij->i", difference, difference)
+        j = int(np.argmin(local))
+        chosen.append(j)
+        previous = view.last[j]
+    return chosen
+
+
+def _viterbi(views: list[ClassView], durations: np.ndarray, gamma: float) -> list[int]:
+    """The candidates minimising eq. 4 exactly, by dynamic programming over the phonemes."""
+    cost = gamma * duration_cost(views[0].durations, durations[0])
+    backpointers = []
+    for k in range(1, len(views)):
+        best, through = _best_predecessors(views[k - 1], views[k], cost, 1.0 - gamma)
+        backpointers.append(best)
+        cost = through + gamma * duration_cost(views[k].durations, durations[k])
+    path = [int(np.argmin(cost))]
+    for best in reversed(backpointers):
+        path.append(int(best[path[-1]]))
+    return path[::-1]
+
+
+def _best_predecessors(
+    previous: ClassView, current: ClassView, cost: np.ndarray, weight: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """For each current candidate j: argmin_i and min_i of cost_i + w‖last_i − first_j‖².
+
+    Returns
+    -------
+    best : np.ndarray [shape=(N_current,)]
+    value : np.ndarray [shape=(N_current,)]
+    """
+    n = current.indices.size
+    if weight == 0.0:
+        i = int(np.argmin(cost))
+        return np.full(n, i), np.full(n, cost[i])
+    # One product gives first_j · (−2w last_i) + base_i: the candidate matrix is augmented
+    # with a column of ones, so no separate pass adds base. Rows are current candidates so
+    # the minimum runs along contiguous memory. Shifting base by its minimum keeps the
+    # numbers small (the argmin does not change).
+    base = cost + weight * previous.last_sq
+    shift = float(base.min())
+    right = np.vstack([previous.last.T * (-2.0 * weight), (base - shift)[None, :]])
+    best = np.empty(n, dtype=np.int64)
+    value = np.empty(n)
+    block = max(1, _BLOCK_ENTRIES // max(1, previous.indices.size))
+    for start in range(0, n, block):
+        stop = min(n, start + block)
+        pair = current.first_ones[start:stop] @ right
+        columns = np.argmin(pair, axis=1)
+        best[start:stop] = columns
+        value[start:stop] = np.take_along_axis(pair, columns[:, None], axis=1)[:, 0]
+    value += shift
+    value += weight * current.first_sq
+    return best, value

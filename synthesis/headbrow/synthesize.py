@@ -1,0 +1,203 @@
+"""Head and eyebrow motion from the selected segments: stretch, loop, scale, smooth the joins.
+
+Stretching
+    Each segment is resampled linearly to its phoneme's duration, output frame ``i`` showing
+    time ``i / fps``. A segment that would be stretched more than :data:`MAX_STRETCH` times is
+    instead played back and forth ("ping-pong") an odd number of passes, each stretched between
+    1 and ``MAX_STRETCH`` times: the motion stays alive and continuous through a 5 s silence,
+    and still starts at the segment's first position and ends at its last, as the continuity
+    cost assumed.
+Intensity
+    The paper has no intensity here; the corpus shows head and brow movements growing with the
+    laugh's intensity, roughly in proportion to ``INTENSITY_OFFSET + intensity``. Each segment
+    is scaled (around the neutral pose 0) by the ratio of that factor for the request and for
+    the episode the segment came from, clipped to [0.5, 2].
+Smoothing
+    At each join the jump ``Δ = first(s_k) − last(s_{k−1})`` is split in two linear ramps over
+    ``smoothing_s`` centred on the boundary: the end of ``s_{k−1}`` is raised by up to Δ/2 and
+    the start of ``s_k`` lowered by up to Δ/2, so the motion is continuous at the boundary and
+    untouched outside the window. Ramps of close joins add up and stay continuous. A sampled
+    jump shrinks to ``Δ / (fps · smoothing_s)``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Final
+
+import numpy as np
+
+from synthesis.errors import SynthesisError
+from synthesis.faps import channel_unit
+from synthesis.headbrow.library import HEAD_BROW_CHANNELS, SegmentLibrary
+from synthesis.headbrow.select import DEFAULT_GAMMA, Method, Selection, select_segments
+from synthesis.model import LaughRequest, Track
+
+DEFAULT_SMOOTHING_S: Final[float] = 0.12
+"""Width of the linear ramps at each join: three frames at the corpus's 25 fps, short enough to
+keep a 60 ms aspiration's own motion, long enough to turn a jump into a slope."""
+
+MAX_STRETCH: Final[float] = 3.0
+"""Longest linear stretch of one segment; longer phonemes play the segment back and forth."""
+
+INTENSITY_OFFSET: Final[float] = 0.4
+"""Movement amplitude grows like ``INTENSITY_OFFSET + intensity`` in the corpus."""
+
+INTENSITY_GAIN_RANGE: Final[tuple[float, float]] = (0.5, 2.0)
+
+
+def synthesize_head_brow(
+    library: SegmentLibrary,
+    request: LaughRequest,
+    *,
+    fps: float,
+    gamma: float = DEFAULT_GAMMA,
+    method: Method = "viterbi",
+    smoothing_s: float = DEFAULT_SMOOTHING_S,
+    seed: int = 0,
+) -> tuple[Track, Selection]:
+    """Head rotation and eyebrow FAPs for ``request`` by segment concatenation.
+
+    Parameters
+    ----------
+    library : SegmentLibrary
+    request : LaughRequest
+    fps : float
+        Output frame rate; frame ``i`` shows time ``i / fps``.
+    gamma, method, seed
+        As for :func:`select_segments`.
+    smoothing_s : float
+        Width (s) of the linear smoothing at joins; 0 leaves the joins as they are.
+
+    Returns
+    -------
+    track : Track
+        ``round(request.duration * fps)`` frames of the 11 head/brow channels.
+    selection : Selection
+    """
+    selection = select_segments(library, request, gamma=gamma, method=method, seed=seed)
+    track = render_selection(library, request, selection, fps=fps, smoothing_s=smoothing_s)
+    return track, selection
+
+
+def render_selection(
+    library: SegmentLibrary,
+    request: LaughRequest,
+    selection: Selection,
+    *,
+    fps: float,
+    smoothing_s: float = DEFAULT_SMOOTHING_S,
+    scale_intensity: bool = True,
+) -> Track:
+    """The motion of an existing :class:`Selection` (see the module notes).
+
+    Returns
+    -------
+    Track
+        [shape=(round(request.duration * fps), 11)]
+    """
+    rate, window = _checked_options(fps, smoothing_s)
+    indices = np.asarray(selection.indices, dtype=np.int64)
+    if indices.size != len(request.phonemes):
+        raise SynthesisError(
+            f"selection has {indices.size} segments for {len(request.phonemes)} phonemes"
+        )
+    if indices.size and (indices.min() < 0 or indices.max() >= library.n_segments):
+        raise SynthesisError(f"selection refers to segments outside the library ({indices})")
+    gains = _intensity_gains(library, indices, request.intensity, enabled=scale_intensity)
+    times = np.arange(round(request.duration * rate)) / rate
+    values = (
+        _stretched(library, indices, request.boundaries, times)
+        * gains[_phoneme_of(request.boundaries, times)][:, None]
+    )
+    if window > 0 and indices.size > 1:
+        _smooth_joins(
+            values,
+            library=library,
+            indices=indices,
+            gains=gains,
+            joins=request.boundaries[1:-1],
+            times=times,
+            window=window,
+        )
+    units = [channel_unit(c) for c in HEAD_BROW_CHANNELS]
+    return Track.from_names(rate, HEAD_BROW_CHANNELS, units, values)
+
+
+def _checked_options(fps: float, smoothing_s: float) -> tuple[float, float]:
+    rate, window = float(fps), float(smoothing_s)
+    if not math.isfinite(rate) or rate <= 0:
+        raise SynthesisError(f"fps={fps!r} must be > 0")
+    if not math.isfinite(window) or window < 0:
+        raise SynthesisError(f"smoothing_s={smoothing_s!r} must be >= 0")
+    return rate, window
+
+
+def _phoneme_of(boundaries: np.ndarray, times: np.ndarray) -> np.ndarray:
+    ends = boundaries[1:]
+    return np.minimum(np.searchsorted(ends, times, side="right"), ends.size - 1)
+
+
+def passes(phoneme_duration: np.ndarray, segment_duration: np.ndarray) -> np.ndarray:
+    """Odd number of back-and-forth passes so no pass is stretched beyond :data:`MAX_STRETCH`."""
+    ratio = np.asarray(phoneme_duration) / np.asarray(segment_duration)
+    count = np.maximum(1, np.ceil(ratio / MAX_STRETCH - 1e-12)).astype(np.int64)
+    return np.where(count % 2 == 0, count + 1, count)
+
+
+def _stretched(
+    library: SegmentLibrary, indices: np.ndarray, boundaries: np.ndarray, times: np.ndarray
+) -> np.ndarray:
+    """Each segment resampled over its phoneme (ping-pong when very long) [shape=(T, 11)]."""
+    k = _phoneme_of(boundaries, times)
+    durations = np.diff(boundaries)
+    count = passes(durations, library.durations[indices])[k]
+    progress = np.clip((times - boundaries[k]) / durations[k], 0.0, 1.0) * count
+    lap = np.minimum(np.floor(progress), count - 1)
+    within = progress - lap
+    u = np.where(lap % 2 == 0, within, 1.0 - within)
+    segment = indices[k]
+    start = library.offsets[segment]
+    length = library.offsets[segment + 1] - start
+    position = u * (length - 1)
+    low = np.minimum(np.floor(position).astype(np.int64), length - 2)
+    fraction = (position - low)[:, None]
+    frames = library.frames
+    return frames[start + low] * (1.0 - fraction) + frames[start + low + 1] * fraction
+
+
+def _intensity_gains(
+    library: SegmentLibrary, indices: np.ndarray, intensity: float, *, enabled: bool
+) -> np.ndarray:
+    if not enabled:
+        return np.ones(indices.size)
+    ratio = (INTENSITY_OFFSET + intensity) / (INTENSITY_OFFSET + library.intensities[indices])
+    return np.clip(ratio, *INTENSITY_GAIN_RANGE)
+
+
+def _smooth_joins(
+    values: np.ndarray,
+    *,
+    library: SegmentLibrary,
+    indices: np.ndarray,
+    gains: np.ndarray,
+    joins: np.ndarray,
+    times: np.ndarray,
+    window: float,
+) -> None:
+    """Split each join's jump into two linear ramps of ``window / 2`` (in place)."""
+    half = window / 2.0
+    last = library.frames[library.offsets[indices[:-1] + 1] - 1] * gains[:-1, None]
+    first = library.frames[library.offsets[indices[1:]]] * gains[1:, None]
+    jumps = first - last
+    low = np.searchsorted(times, joins - half, side="right")
+    high = np.searchsorted(times, joins + half, side="left")
+    counts = high - low
+    if counts.sum() == 0:
+        return
+    join = np.repeat(np.arange(joins.size), counts)
+    frame = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    frame += low[join]
+    offset = times[frame] - joins[join]
+    ramp = 0.5 * (1.0 - np.abs(offset) / half) * np.where(offset < 0, 1.0, -1.0)
+    np.add.at(values, frame, ramp[:, None] * jumps[join])
