@@ -60,6 +60,16 @@ def request_context(request: LaughRequest, times: np.ndarray, kind: ContextKind)
     return context_features(prosody, times, kind=kind)
 
 
+def accumulate(stats: CGMStatistics, episode: Episode, *, context: ContextKind) -> None:
+    """Add one corpus episode's lip/jaw frames to ``stats`` (θ of ``context``)."""
+    motion = episode.motion.select(LIP_JAW_CHANNELS)
+    times = np.arange(motion.n_frames) / motion.fps
+    theta = request_context(episode.request, times, check_context(context))
+    class_of = {label: i for i, label in enumerate(PHONEMES)}
+    classes = frame_classes(episode.request, times, class_of, boundary_seconds=0).own
+    stats.add(motion.values, theta, classes, fps=motion.fps)
+
+
 class LipJawModel:
     """Per-pseudo-phoneme contextual Gaussian models of the 22 lip/jaw FAPs.
 
@@ -118,6 +128,10 @@ class LipJawModel:
     def is_fitted(self) -> bool:
         return hasattr(self, "W_")
 
+    def new_statistics(self) -> CGMStatistics:
+        """Empty statistics with this model's context."""
+        return CGMStatistics(len(LIP_JAW_CHANNELS), context_size(check_context(self.context)))
+
     def statistics(
         self,
         episodes: Iterable[Episode],
@@ -125,15 +139,9 @@ class LipJawModel:
         progress: Callable[[Episode], None] | None = None,
     ) -> CGMStatistics:
         """Sufficient statistics of ``episodes`` under this model's context (one pass)."""
-        kind = check_context(self.context)
-        stats = CGMStatistics(len(LIP_JAW_CHANNELS), context_size(kind))
-        class_of = {label: i for i, label in enumerate(PHONEMES)}
+        stats = self.new_statistics()
         for episode in episodes:
-            motion = episode.motion.select(LIP_JAW_CHANNELS)
-            times = np.arange(motion.n_frames) / motion.fps
-            theta = request_context(episode.request, times, kind)
-            classes = frame_classes(episode.request, times, class_of, boundary_seconds=0).own
-            stats.add(motion.values, theta, classes, fps=motion.fps)
+            accumulate(stats, episode, context=self.context)
             if progress is not None:
                 progress(episode)
         return stats

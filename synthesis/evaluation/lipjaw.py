@@ -1,0 +1,209 @@
+"""Leave-one-subject-out evaluation of the lip/jaw models, and parameter recovery.
+
+For each subject, every candidate is trained on the other subjects' episodes and predicts the
+held-out subject's lip/jaw FAPs from its segmentation and prosody. Scores over all held-out
+frames: RMSE over frames and the 22 channels (FAPU), and Pearson r per channel averaged over
+the channels. Training reuses per-subject sufficient statistics (one pass over the corpus), merged
+for each fold; a second pass predicts.
+
+Candidates (the JSON keys)
+    ``cgm``: the CGM as shipped (boundary smoothing); ``cgm_mlpg``: the same with MLPG;
+    ``phoneme_mean``: each phoneme's mean pose; ``global_linear``: one linear regression on the
+    same context for every phoneme; ``intensity_threshold``: in the spirit of Niewiadomski &
+    Pelachaud (2012), a fixed pose per phoneme and discrete intensity level, the level chosen
+    by thresholds on the energy (:data:`~synthesis.lipjaw.context.ENERGY_BIN_EDGES`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from synthesis.corpus import open_corpus
+from synthesis.corpus.format import Corpus, Episode
+from synthesis.errors import SynthesisError
+from synthesis.faps import LIP_JAW_CHANNELS
+from synthesis.lipjaw.fit import global_regression
+from synthesis.lipjaw.model import LipJawModel, Smoother, fit_cgm, set_learned
+from synthesis.lipjaw.statistics import CGMStatistics
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True, slots=True)
+class Candidate:
+    """A model configuration to score: an unfitted template, its smoother, how it is fitted."""
+
+    name: str
+    template: LipJawModel
+    smoother: Smoother = "boundary"
+    global_fit: bool = False
+
+
+def standard_candidates() -> list[Candidate]:
+    """The shipped CGM, its MLPG variant and the three baselines."""
+    return [
+        Candidate("cgm", LipJawModel()),
+        Candidate("cgm_mlpg", LipJawModel(), smoother="mlpg"),
+        Candidate("phoneme_mean", LipJawModel(context="none")),
+        Candidate("global_linear", LipJawModel(), global_fit=True),
+        Candidate("intensity_threshold", LipJawModel(context="energy_bins")),
+    ]
+
+
+def fit_candidate(candidate: Candidate, stats: CGMStatistics) -> LipJawModel:
+    """Fit ``candidate`` on ``stats`` (which must use its context)."""
+    template = candidate.template
+    model = fit_cgm(
+        stats,
+        ridge=template.ridge,
+        prior_frames=template.prior_frames,
+        context=template.context,
+        boundary_seconds=template.boundary_seconds,
+    )
+    if candidate.global_fit:
+        from synthesis.lipjaw.fit import CGMParameters
+
+        Z = global_regression(stats, ridge=template.ridge)
+        k = stats.n_classes
+        shared = CGMParameters(
+            np.repeat(Z[None], k, axis=0),
+            np.repeat(np.eye(Z.shape[0])[None], k, axis=0),
+            np.repeat(Z[None], 2, axis=0),
+            np.zeros(k),
+        )
+        set_learned(model, shared, stats.counts)
+    return model
+
+
+@dataclass
+class Scores:
+    """Streaming accumulators of squared error and of the per-channel correlation sums."""
+
+    sse: float = 0.0
+    n: int = 0
+    sums: np.ndarray = field(default_factory=lambda: np.zeros((5, len(LIP_JAW_CHANNELS))))
+
+    def add(self, truth: np.ndarray, predicted: np.ndarray) -> None:
+        self.sse += float(((truth - predicted) ** 2).sum())
+        self.n += truth.shape[0]
+        self.sums += np.stack(
+            [
+                truth.sum(0),
+                predicted.sum(0),
+                (truth**2).sum(0),
+                (predicted**2).sum(0),
+                (truth * predicted).sum(0),
+            ]
+        )
+
+    def result(self) -> dict[str, float]:
+        n = max(self.n, 1)
+        sx, sp, sxx, spp, sxp = self.sums / n
+        covariance = sxp - sx * sp
+        spread = np.sqrt(np.maximum(sxx - sx**2, 0) * np.maximum(spp - sp**2, 0))
+        # A constant prediction (a channel the model never moves) has no correlation: r = 0.
+        r = np.divide(covariance, spread, out=np.zeros_like(spread), where=spread > 1e-12)
+        return {
+            "rmse": float(np.sqrt(self.sse / (n * len(LIP_JAW_CHANNELS)))),
+            "r": float(r.mean()),
+        }
+
+
+def subject_statistics(
+    corpus: Corpus, contexts: Iterable[str], *, progress: Progress | None = None
+) -> dict[str, dict[str, CGMStatistics]]:
+    """context → subject → statistics of that subject's episodes (one pass over the corpus)."""
+    templates = {kind: LipJawModel(context=kind) for kind in contexts}  # type: ignore[arg-type]
+    out: dict[str, dict[str, CGMStatistics]] = {kind: {} for kind in templates}
+    for episode in corpus.episodes():
+        for kind, template in templates.items():
+            stats = template.statistics([episode])
+            have = out[kind].get(episode.subject)
+            out[kind][episode.subject] = stats if have is None else have.merge(stats)
+        if progress is not None:
+            progress(episode.id)
+    return out
+
+
+def _merge(stats: Iterable[CGMStatistics]) -> CGMStatistics:
+    items = list(stats)
+    merged = items[0]
+    for item in items[1:]:
+        merged = merged.merge(item)
+    return merged
+
+
+def _predict(model: LipJawModel, episode: Episode, smoother: Smoother) -> tuple[np.ndarray, ...]:
+    truth = episode.motion.select(LIP_JAW_CHANNELS).values
+    predicted = model.predict(episode.request, fps=episode.motion.fps, smoother=smoother).values
+    n = min(truth.shape[0], predicted.shape[0])
+    return truth[:n], predicted[:n]
+
+
+def loso_scores(
+    corpus_dir: str | Path,
+    candidates: list[Candidate],
+    *,
+    progress: Progress | None = None,
+) -> dict[str, dict[str, float]]:
+    """Leave-one-subject-out RMSE and r of each candidate, keyed by candidate name."""
+    corpus = open_corpus(corpus_dir)
+    if len(corpus.subjects) < 2:
+        raise SynthesisError(
+            f"{corpus.root}: leave-one-subject-out needs at least 2 subjects "
+            f"(got {len(corpus.subjects)})"
+        )
+    per_subject = subject_statistics(
+        corpus, {c.template.context for c in candidates}, progress=progress
+    )
+    scores = {c.name: Scores() for c in candidates}
+    for subject in corpus.subject_ids:
+        fitted = {}
+        for candidate in candidates:
+            by_subject = per_subject[candidate.template.context]
+            others = [s for key, s in by_subject.items() if key != subject]
+            if not others:
+                raise SynthesisError(f"{corpus.root}: only subject {subject!r} has episodes")
+            fitted[candidate.name] = fit_candidate(candidate, _merge(others))
+        for episode in corpus.episodes(subjects={subject}):
+            for candidate in candidates:
+                truth, predicted = _predict(fitted[candidate.name], episode, candidate.smoother)
+                scores[candidate.name].add(truth, predicted)
+            if progress is not None:
+                progress(episode.id)
+    return {name: score.result() for name, score in scores.items()}
+
+
+def evaluate_lipjaw(corpus_dir: str | Path, *, progress: Progress | None = None) -> dict[str, Any]:
+    """Held-out scores of the lip/jaw CGM against baselines, and recovery on a simulated corpus.
+
+    Returns
+    -------
+    dict
+        ``{"lip_jaw": {"cgm": {"rmse", "r"}, "cgm_mlpg": ..., "phoneme_mean": ...,
+        "global_linear": ..., "intensity_threshold": ...}}`` plus, for a corpus with a
+        ``truth.npz`` (a simulated one), ``"lip_jaw_recovery"`` (see :func:`recovery`).
+    """
+    from synthesis.evaluation.recovery import recovery, truth_path
+
+    result: dict[str, Any] = {
+        "lip_jaw": loso_scores(corpus_dir, standard_candidates(), progress=progress)
+    }
+    truth = truth_path(corpus_dir)
+    if truth is not None:
+        result["lip_jaw_recovery"] = recovery(corpus_dir, truth)
+    return result
+
+
+def scores_table(result: Mapping[str, Mapping[str, float]]) -> str:
+    """A readable table of ``{name: {"rmse", "r"}}``."""
+    width = max(len(name) for name in result)
+    lines = [f"{'model':<{width}}  {'RMSE (FAPU)':>11}  {'r':>6}"]
+    for name, score in result.items():
+        lines.append(f"{name:<{width}}  {score['rmse']:>11.2f}  {score['r']:>6.3f}")
+    return "\n".join(lines)
