@@ -369,3 +369,43 @@ def open_participant(
     )
     plan = Plan(participant, record.number, record.order, trials)
     return plan, db.resume_position(participant)
+
+
+def read_responses(path: str | Path) -> list[tuple[object, ...]]:
+    """Every answer of a study database (read-only), as rows of :data:`TIDY_COLUMNS`.
+
+    Raises
+    ------
+    ExperimentError
+        No such file, not a laughlab study database, or unreadable.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ExperimentError(f"{path}: no such study database")
+    try:
+        connection = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=2.0)
+    except sqlite3.Error as error:
+        raise ExperimentError(f"{path}: cannot open the study database ({error})") from None
+    try:
+        names = {row[0] for row in connection.execute("SELECT name FROM sqlite_master")}
+        if "meta" not in names or "responses" not in names:
+            raise ExperimentError(f"{path}: not a laughlab study database")
+        return connection.execute("SELECT * FROM responses").fetchall()
+    except sqlite3.Error as error:
+        raise ExperimentError(f"{path}: not a readable study database ({error})") from None
+    finally:
+        connection.close()
+
+
+def write_responses_csv(rows: list[tuple[object, ...]], out: str | Path) -> None:
+    """Write tidy responses (rows of :data:`TIDY_COLUMNS`) as CSV, atomically."""
+    import csv
+
+    out = Path(out)
+    temporary = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    with temporary.open("w", newline="", encoding="utf-8") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(TIDY_COLUMNS)
+        for row in rows:
+            writer.writerow(round(v, 3) if isinstance(v, float) else v for v in row)
+    os.replace(temporary, out)
