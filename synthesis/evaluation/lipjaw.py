@@ -8,6 +8,7 @@ for each fold; a second pass predicts.
 
 Candidates (the JSON keys)
     ``cgm``: the CGM as shipped (boundary smoothing); ``cgm_mlpg``: the same with MLPG;
+    ``cgm_unsmoothed``: the same without cross-fades (class switches at the boundary frame);
     ``phoneme_mean``: each phoneme's mean pose; ``global_linear``: one linear regression on the
     same context for every phoneme; ``intensity_threshold``: in the spirit of Niewiadomski &
     Pelachaud (2012), a fixed pose per phoneme and discrete intensity level, the level chosen
@@ -45,10 +46,11 @@ class Candidate:
 
 
 def standard_candidates() -> list[Candidate]:
-    """The shipped CGM, its MLPG variant and the three baselines."""
+    """The shipped CGM, its MLPG and unsmoothed variants, and the three baselines."""
     return [
         Candidate("cgm", LipJawModel()),
         Candidate("cgm_mlpg", LipJawModel(), smoother="mlpg"),
+        Candidate("cgm_unsmoothed", LipJawModel(boundary_seconds=0.0)),
         Candidate("phoneme_mean", LipJawModel(context="none")),
         Candidate("global_linear", LipJawModel(), global_fit=True),
         Candidate("intensity_threshold", LipJawModel(context="energy_bins")),
@@ -203,7 +205,7 @@ def evaluate_lipjaw(corpus_dir: str | Path, *, progress: Progress | None = None)
 def scores_table(result: Mapping[str, Mapping[str, float]]) -> str:
     """A readable table of ``{name: {"rmse", "r"}}``."""
     width = max(len(name) for name in result)
-    lines = [f"{'model':<{width}}  {'RMSE (FAPU)':>11}  {'r':>6}"]
+    lines = [f"{'model':<{width}}  {'RMSE (FAPU)':>11}  {'r':>6}"]  # the docs' table
     for name, score in result.items():
         lines.append(f"{name:<{width}}  {score['rmse']:>11.2f}  {score['r']:>6.3f}")
     return "\n".join(lines)
