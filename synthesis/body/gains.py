@@ -7,9 +7,9 @@ monotonically to the target (no overshoot) and its impulse response is never neg
 target that stays on one side of 0 keeps the output on that side.
 
 It is integrated exactly: the target is held over each frame (zero-order hold) and the state
-advanced by the matrix exponential of the system over one frame (in closed form). The samples are then exactly
-those of the continuous response, at every frame rate: no instability at 10 fps, no overshoot
-at 120 fps, the same motion at any rate.
+advanced by the matrix exponential of the system over one frame (in closed form). The samples
+are then exactly those of the continuous response, at every frame rate: no instability at
+10 fps, no overshoot at 120 fps, the same motion at any rate.
 """
 
 from __future__ import annotations

@@ -24,16 +24,16 @@ from synthesis.headbrow.library import ClassView, SegmentLibrary
 from synthesis.model import LaughRequest
 
 Method = Literal["viterbi", "greedy", "random"]
-METHODS: Final[tuple[str, ...]] = ("viterbi", "greedy", "random")
+METHODS: Final[tuple[Method, ...]] = ("viterbi", "greedy", "random")
 
-DEFAULT_GAMMA: Final[float] = 0.9
+DEFAULT_GAMMA: Final[float] = 0.95
 """Weight of the duration cost in eq. 4 (continuity gets 1 − γ); see docs/head-brow-body.md.
 
-In normalised units a typical join between unrelated segments costs ~2 per channel (~20 for 11
-channels) while a good one costs < 1, and a duration error of 0.1 s costs 0.105. γ = 0.9 makes
-0.1 s of stretching worth about one unit of join distance: the held-out evaluation on the
-default corpus shows it keeps the duration error near its minimum while cutting the join jump
-most of the way to its γ → 0 value.
+Chosen on the default corpus's leave-one-subject-out evaluation: at 0.95 the mean duration
+error (29 ms) stays under one 25-fps frame, so stretching is small as the paper wants, while
+the mean join jump (0.54 normalised units) is 86 % below random choice and within 50 % of the
+γ = 0.5 value. Higher γ halves the duration error but makes joins much worse; lower γ buys
+little continuity for much more stretching.
 """
 
 _BLOCK_ENTRIES: Final[int] = 1 << 21
