@@ -99,9 +99,12 @@ def save_bundle(
 
 def _read_all(path: Path) -> dict[str, np.ndarray]:
     try:
-        with np.load(path, allow_pickle=False) as data:
-            if not isinstance(data, np.lib.npyio.NpzFile):
-                raise SynthesisError(f"{path}: not a laughlab model file (a bare array)")
+        data = np.load(path, allow_pickle=False)
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            # An .npy file: np.load returns a bare array.
+            raise SynthesisError(f"{path}: not a laughlab model file (a bare array)")
+        with data:
+            # Members are decompressed lazily: read them all here, so damage shows up now.
             return {key: np.asarray(data[key]) for key in data.files}
     except FileNotFoundError:
         raise SynthesisError(f"{path}: no such model file") from None
@@ -109,11 +112,10 @@ def _read_all(path: Path) -> dict[str, np.ndarray]:
         raise SynthesisError(f"{path}: is a folder, not a model file") from None
     except (zipfile.BadZipFile, zlib.error, EOFError) as error:
         raise SynthesisError(f"{path}: corrupt or truncated model file ({error})") from None
+    except SynthesisError:
+        raise
     except (OSError, ValueError) as error:
         raise SynthesisError(f"{path}: not a laughlab model file ({error})") from None
-    except AttributeError:
-        # np.load returns a bare ndarray for an .npy file; the context manager then fails.
-        raise SynthesisError(f"{path}: not a laughlab model file (a bare array)") from None
 
 
 def load_bundle(path: str | Path) -> tuple[Sections, dict[str, Any]]:

@@ -17,7 +17,7 @@ from synthesis.model import Prosody
 ContextKind = Literal[
     "none", "energy", "energy_bins", "energy_voicing", "prosody", "prosody_deltas"
 ]
-CONTEXT_KINDS: Final[tuple[str, ...]] = get_args(ContextKind)
+CONTEXT_KINDS: Final[tuple[ContextKind, ...]] = get_args(ContextKind)
 DEFAULT_CONTEXT: Final = "prosody"
 
 ENERGY_FLOOR: Final = 1e-4
@@ -50,7 +50,7 @@ def check_context(kind: str) -> ContextKind:
         raise SynthesisError(
             f"unknown context {kind!r}; expected one of {', '.join(CONTEXT_KINDS)}"
         )
-    return kind  # type: ignore[return-value]
+    return kind
 
 
 def prosody_tracks(prosody: Prosody) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
