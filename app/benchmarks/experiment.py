@@ -1,0 +1,134 @@
+"""Listener timing: ``vad_frame_us``, ``trigger_latency_ms_*`` and ``reaction_latency_ms``.
+
+- ``vad_frame_us``: the listener's cost per 30 ms frame (VAD, smoothing and utterance state),
+  median over repeats of a pass over espeak-ng riddles.
+- ``trigger_latency_ms_median`` / ``_max`` / ``_min``: the true end of the answer (last loud
+  10 ms of the synthesized answer) to the trigger, over riddles told by several espeak-ng voices
+  with pauses of 0.9–2 s, a hesitation in some questions and room noise; negative would mean
+  the agent reacted before the answer ended.
+- ``reaction_latency_ms``: end to end through a private PulseAudio null sink. One output stream
+  plays the told riddle into the sink; the sink's monitor is recorded as the microphone and fed
+  live to the listener; on the trigger a second output stream, open all along, plays the
+  reaction laugh into the sink. Both are located in the one recording by cross-correlation, and
+  the figure is the reaction's first sample minus the answer's true end, both on the
+  microphone's clock. Median over runs; left out when PulseAudio cannot start here.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from experiment.config import StudyConfig
+    from experiment.simulate import Telling
+
+SEED = 20140505
+
+
+def _tellings(count: int) -> tuple[list[Telling], StudyConfig]:
+    from experiment.config import load_config
+    from experiment.simulate import tell_riddle
+    from experiment.speech import SpeechCache
+    from synthesis.resources import ASSETS
+
+    config = load_config(ASSETS / "studies" / "riddles-fr.toml")
+    cache = SpeechCache(Path(tempfile.gettempdir()) / "laughlab-bench-speech")
+    rng = np.random.default_rng(SEED)
+    tellings = []
+    for index in range(count):
+        riddle = config.riddles[index % len(config.riddles)]
+        voice = config.simulation.voices[index % len(config.simulation.voices)]
+        tellings.append(
+            tell_riddle(
+                riddle,
+                cache=cache,
+                voice=voice,
+                rate=int(rng.integers(140, 186)),
+                pause_s=float(np.linspace(0.9, 2.0, count)[index]),
+                hesitation_s=0.3 if index % 3 == 0 else 0.0,
+                noise_dbfs=-55.0,
+                rng=rng,
+            )
+        )
+    return tellings, config
+
+
+def _listener_figures(quick: bool) -> dict[str, float]:
+    from experiment.listener import Listener
+
+    tellings, config = _tellings(8 if quick else 24)
+    latencies, costs = [], []
+    for telling in tellings:
+        listener = Listener(config.listener)
+        size, pcm = listener.frame_bytes, telling.pcm
+        frames = [pcm[i : i + size] for i in range(0, len(pcm) - size + 1, size)]
+        started = time.perf_counter()
+        for frame in frames:
+            listener.feed(frame)
+        costs.append((time.perf_counter() - started) / len(frames) * 1e6)
+        if listener.trigger is not None:
+            latencies.append((listener.trigger.time_s - telling.answer_end_s) * 1000)
+    return {
+        "vad_frame_us": statistics.median(costs),
+        "trigger_latency_ms_median": statistics.median(latencies),
+        "trigger_latency_ms_max": max(latencies),
+        "trigger_latency_ms_min": min(latencies),
+    }
+
+
+def _reaction_figure(quick: bool) -> dict[str, float]:
+    from experiment.errors import ExperimentError
+    from experiment.null_sink import NullSink
+
+    try:
+        sink = NullSink().start()
+    except (ExperimentError, OSError, subprocess.SubprocessError) as error:
+        print(f"bench: reaction_latency_ms not measured: {error}", file=sys.stderr)
+        return {}
+    try:
+        return {"reaction_latency_ms": _through_sink(2 if quick else 5)}
+    finally:
+        sink.stop()
+
+
+def _through_sink(runs: int) -> float:
+    from scipy.signal import resample_poly
+
+    from experiment.audio_io import refresh_devices
+    from experiment.loopback import run_loopback
+    from synthesis.io import read_request
+    from synthesis.resources import ASSETS
+    from synthesis.voice import synthesize_laugh
+
+    refresh_devices()
+    tellings, config = _tellings(runs)
+    laugh = synthesize_laugh(
+        read_request(ASSETS / "laughs" / "reaction-short.json"), sample_rate=48000
+    )
+    figures = []
+    for telling in tellings:
+        samples = np.frombuffer(telling.pcm, dtype="<i2").astype(np.float64) / 32768.0
+        at_48k = resample_poly(samples, 3, 1)
+        result = run_loopback(
+            at_48k, telling.answer_end_s, laugh, config=config.listener, device="pulse"
+        )
+        print(
+            f"bench: through the null sink: trigger {result.trigger_latency_s:.3f} s,"
+            f" reaction {result.reaction_latency_s:.3f} s after the answer",
+            file=sys.stderr,
+        )
+        if result.reaction_latency_s is not None:
+            figures.append(result.reaction_latency_s * 1000)
+    return statistics.median(figures)
+
+
+def run(quick: bool) -> dict[str, float]:
+    return {**_listener_figures(quick), **_reaction_figure(quick)}
