@@ -1,0 +1,201 @@
+"""The head's skin: a dense grid over the skull and face with the mouth cut open between the lips.
+
+Rows run down the head, columns around it, denser where the face has detail. Along the mouth line
+the grid is split: the upper lip's edge and the lower lip's edge are separate vertices (touching
+at rest), each continued by a short inner-lip surface that curls into the mouth, so an opening
+jaw shows lip thickness rather than a paper edge.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.agent import landmarks as lm
+from app.agent.mesh import Material, Part, grid_triangles, smoothstep
+from app.agent.skeleton import JOINT_INDEX
+from app.agent.style import Style
+
+
+def _sample(spacing: np.ndarray, grid: np.ndarray, count_hint: float = 1.0) -> np.ndarray:
+    """Points along ``grid`` placed ``spacing(grid)`` apart (a cumulative-density sampler)."""
+    density = 1.0 / (spacing * count_hint)
+    cumulative = np.concatenate(
+        [[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))]
+    )
+    count = round(cumulative[-1])
+    return np.interp(np.linspace(0.0, cumulative[-1], count + 1), cumulative, grid)
+
+
+def head_rows() -> np.ndarray:
+    """Heights of the grid rows, top to bottom, one exactly on the mouth line."""
+    y = np.linspace(lm.HEAD_BOTTOM_Y, lm.HEAD_TOP_Y, 2000)
+    slope = np.gradient(lm.front_depth(y), y)
+    arc = np.sqrt(1.0 + slope**2)
+    spacing = np.full_like(y, 0.0042)
+    spacing = np.where((y > 1.555) & (y < 1.70), 0.0029, spacing)
+    spacing = np.where((y > 1.578) & (y < 1.612), 0.0017, spacing)
+    spacing = np.convolve(spacing, np.ones(60) / 60, mode="same")
+    spacing[:30], spacing[-30:] = spacing[30], spacing[-31]
+    rows = _sample(spacing / arc, y)[::-1]
+    rows[np.argmin(np.abs(rows - lm.MOUTH_Y))] = lm.MOUTH_Y
+    return rows
+
+
+def head_columns() -> np.ndarray:
+    """Longitudes of the grid columns in [-π, π), 0 at the front, denser across the face."""
+    theta = np.linspace(-np.pi, np.pi, 4000)
+    spacing = 0.032 + 0.11 * smoothstep(0.5, 1.6, np.abs(theta))
+    columns = _sample(spacing, theta)[:-1]
+    return columns - columns[np.argmin(np.abs(columns))]
+
+
+def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
+    """The head skin part and per-vertex tags for the FAP regions.
+
+    Returns
+    -------
+    part : Part
+    tags : dict
+        ``"lower"`` [shape=(N,)] 1 for vertices that move with the lower lip and jaw, 0 for those
+        of the upper lip, fractional in between; ``"inner_lip"`` 1 on the inner lip surfaces.
+    """
+    rows, columns = head_rows(), head_columns()
+    theta, y = np.meshgrid(columns, rows)
+    grid = lm.skin_point(theta, y)
+    n_rows, n_cols = theta.shape
+    positions = grid.reshape(-1, 3)
+    triangles = grid_triangles(n_rows, n_cols, wrap=True)
+    mouth_row = int(np.argmin(np.abs(rows - lm.MOUTH_Y)))
+    seam = np.flatnonzero(np.abs(grid[mouth_row, :, 0]) < lm.MOUTH_HALF_WIDTH - 0.0004)
+    seam = seam[np.abs(columns[seam]) < 1.0]
+    positions, triangles, duplicate = _split_mouth(positions, triangles, mouth_row, n_cols, seam)
+    upper_rim = mouth_row * n_cols + seam
+    corner_cols = np.array([seam[0] - 1, seam[-1] + 1])
+    upper = np.concatenate(
+        [[mouth_row * n_cols + corner_cols[0]], upper_rim, [mouth_row * n_cols + corner_cols[1]]]
+    )
+    lower = np.concatenate([[upper[0]], duplicate, [upper[-1]]])
+    positions, triangles, inner = _add_inner_lips(positions, triangles, upper, lower)
+    part = _skin_part(style, positions, triangles, inner)
+    lower_tag = _lower_tag(positions, len(grid.reshape(-1, 3)), duplicate, inner)
+    part.joints[:, 0] = JOINT_INDEX["skullbase"]
+    part.joints[:, 1] = JOINT_INDEX["jaw"]
+    part.weights[:, 0] = 1.0 - _jaw_weight(positions, lower_tag)
+    part.weights[:, 1] = 1.0 - part.weights[:, 0]
+    return part, {"lower": lower_tag, "inner_lip": (inner != 0).astype(float)}
+
+
+def _split_mouth(
+    positions: np.ndarray, triangles: np.ndarray, row: int, n_cols: int, seam: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Give the lower lip its own copies of the seam vertices; returns their indices."""
+    originals = row * n_cols + seam
+    duplicate = len(positions) + np.arange(len(seam))
+    remap = np.arange(len(positions))
+    remap[originals] = duplicate
+    below = np.zeros(len(triangles), dtype=bool)
+    below |= np.any(triangles >= (row + 1) * n_cols, axis=1) & np.all(
+        triangles >= row * n_cols, axis=1
+    )
+    below &= np.all(triangles < (row + 2) * n_cols, axis=1)
+    triangles = triangles.copy()
+    triangles[below] = remap[triangles[below]]
+    return np.concatenate([positions, positions[originals]]), triangles, duplicate
+
+
+def _add_inner_lips(
+    positions: np.ndarray, triangles: np.ndarray, upper: np.ndarray, lower: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Strips that curl from each lip's edge back into the mouth.
+
+    Returns positions and triangles with the strips appended and a per-vertex marker: +1 on the
+    upper inner lip, -1 on the lower, 0 elsewhere.
+    """
+    rings = ((0.0009, -0.0022), (0.0026, -0.0048), (0.0052, -0.0075), (0.0075, -0.0100))
+    marker = np.zeros(len(positions))
+    new_positions, new_triangles, new_markers = [positions], [triangles], [marker]
+    start = len(positions)
+    for sign, rim in ((1.0, upper), (-1.0, lower)):
+        rim_points = positions[rim]
+        across = np.clip(1 - (rim_points[:, 0] / lm.MOUTH_HALF_WIDTH) ** 2, 0.0, 1.0) ** 0.5
+        previous = rim
+        for rise, depth in rings:
+            ring = rim_points + np.stack(
+                [0 * across, sign * rise * across, depth * across], axis=-1
+            )
+            indices = start + np.arange(len(rim))
+            start += len(rim)
+            new_positions.append(ring)
+            new_markers.append(np.full(len(rim), sign))
+            new_triangles.append(_strip(previous, indices, flip=sign < 0))
+            previous = indices
+    return (
+        np.concatenate(new_positions),
+        np.concatenate(new_triangles),
+        np.concatenate(new_markers),
+    )
+
+
+def _strip(first: np.ndarray, second: np.ndarray, *, flip: bool) -> np.ndarray:
+    a, b = first[:-1], first[1:]
+    c, d = second[:-1], second[1:]
+    triangles = np.concatenate([np.stack([a, c, b], 1), np.stack([b, c, d], 1)])
+    return triangles[:, ::-1] if flip else triangles
+
+
+def _lower_tag(
+    positions: np.ndarray, n_grid: int, duplicate: np.ndarray, inner: np.ndarray
+) -> np.ndarray:
+    """1 for the lower lip and jaw side of the mouth line, 0 above, smooth beyond the corners."""
+    x, y = positions[:, 0], positions[:, 1]
+    beyond = np.maximum(np.abs(x) - lm.MOUTH_HALF_WIDTH, 0.0)
+    soft = 0.0006 + 0.35 * beyond
+    tag = smoothstep(lm.MOUTH_Y + soft, lm.MOUTH_Y - soft, y)
+    on_seam_row = np.isclose(y, lm.MOUTH_Y) & (np.abs(x) < lm.MOUTH_HALF_WIDTH)
+    tag[:n_grid][on_seam_row[:n_grid]] = 0.0
+    tag[duplicate] = 1.0
+    tag[inner > 0], tag[inner < 0] = 0.0, 1.0
+    return tag
+
+
+def _jaw_weight(positions: np.ndarray, lower: np.ndarray) -> np.ndarray:
+    """How much each vertex follows the jaw: the lower face, fading towards the ears and neck."""
+    x, y, z = positions.T
+    boundary = lm.MOUTH_Y + 0.55 * np.maximum(np.abs(x) - lm.MOUTH_HALF_WIDTH, 0.0)
+    below = smoothstep(boundary + 0.004, boundary - 0.010, y)
+    near_mouth = np.abs(x) < lm.MOUTH_HALF_WIDTH - 0.0003
+    below = np.where(near_mouth & (np.abs(y - lm.MOUTH_Y) < 0.004), lower, below)
+    forward = smoothstep(-0.03, 0.03, z)
+    return below * forward
+
+
+def _skin_part(
+    style: Style, positions: np.ndarray, triangles: np.ndarray, inner: np.ndarray
+) -> Part:
+    x, y, z = positions.T
+    skin = np.asarray(style.skin, dtype=float)
+    blush = np.asarray(style.blush, dtype=float)
+    cheeks = np.exp(-(((np.abs(x) - 0.036) / 0.017) ** 2) - ((y - 1.626) / 0.016) ** 2)
+    cheeks *= smoothstep(0.02, 0.06, z)
+    colors = skin + 0.55 * cheeks[:, None] * (blush - skin)
+    nostrils = np.exp(-(((np.abs(x) - 0.0062) / 0.0028) ** 2) - ((y - 1.6152) / 0.0017) ** 2)
+    occlusion = 1.0 - 0.75 * nostrils * smoothstep(0.08, 0.095, z)
+    depth_in = np.where(inner != 0, np.abs(z - lm.skin_z(x, np.full_like(x, lm.MOUTH_Y))), 0.0)
+    occlusion *= 1.0 - 0.8 * smoothstep(0.0, 0.009, depth_in)
+    seam = np.exp(-(((y - lm.MOUTH_Y) / 0.0009) ** 2)) * (np.abs(x) < lm.MOUTH_HALF_WIDTH + 0.002)
+    occlusion *= 1.0 - 0.35 * seam
+    n = len(positions)
+    part = Part(
+        positions,
+        triangles,
+        colors,
+        Material.LIP,
+        np.zeros((n, 4), dtype=np.int32),
+        np.zeros((n, 4)),
+        deformable=True,
+        occlusion=occlusion,
+    )
+    # the shader draws the lips' red from the rest position, crisper than the tessellation
+    part.aux[:, 0] = np.where(inner != 0, 1.0, np.where(z > 0.05, 0.0, -1.0))
+    part.aux[:, 1], part.aux[:, 2] = x, y
+    return part

@@ -1,0 +1,88 @@
+"""Inside the mouth: the cavity, upper and lower teeth with gums, and the tongue."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.agent import landmarks as lm
+from app.agent.mesh import Material, Part, ellipsoid, grid_part, grid_triangles, smoothstep
+from app.agent.skeleton import JOINT_INDEX
+from app.agent.style import Style
+
+_TOOTH_WIDTHS = (0.0085, 0.0066, 0.0076, 0.0070, 0.0068, 0.0095)
+"""Crown widths from the midline back (m): incisors, canine, premolars, a molar."""
+
+
+def _follow_jaw(part: Part, weight: np.ndarray) -> Part:
+    part.joints[:, 0] = JOINT_INDEX["skullbase"]
+    part.joints[:, 1] = JOINT_INDEX["jaw"]
+    part.weights[:, 0] = 1.0 - weight
+    part.weights[:, 1] = weight
+    return part
+
+
+def build_cavity(style: Style) -> Part:
+    """A dark shell lining the mouth; its lower half follows the jaw."""
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.05), (0.024, 0.017, 0.03))
+    part = grid_part(
+        surface, np.linspace(-np.pi, np.pi, 21)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 12),
+        color=style.mouth, material=Material.MOUTH, joint=0, wrap=True,
+    )  # fmt: skip
+    y, z = part.positions[:, 1], part.positions[:, 2]
+    part.occlusion = 0.25 + 0.75 * smoothstep(0.03, 0.08, z)
+    return _follow_jaw(part, smoothstep(lm.MOUTH_Y + 0.004, lm.MOUTH_Y - 0.004, y))
+
+
+def _tooth_shading(arc: np.ndarray) -> np.ndarray:
+    """1 on a crown, darker in the gaps between teeth, for arc length from the midline (m)."""
+    boundaries = np.concatenate([[0.0], np.cumsum(_TOOTH_WIDTHS)])
+    distance = np.min(np.abs(np.abs(arc)[..., None] - boundaries), axis=-1)
+    return 1.0 - 0.45 * np.exp(-((distance / 0.0007) ** 2))
+
+
+def build_teeth(style: Style, *, upper: bool) -> Part:
+    """One dental arch: crowns rising from pink gums, seen through the lips when they part."""
+    half_angle, radius = 1.05, (0.0235 if upper else 0.0205)
+    front = lm.skin_z(np.array(0.0), np.array(lm.MOUTH_Y)) - (0.0115 if upper else 0.0132)
+    angle = np.linspace(-half_angle, half_angle, 61)
+    arc = angle * radius
+    sign = 1.0 if upper else -1.0
+    edge_y = lm.MOUTH_Y + (-0.0012 if upper else -0.0035)
+    gum_y = edge_y + sign * 0.0105
+    # cross-section: (height fraction from the edge to the gum, depth behind the front face)
+    profile = ((1.15, 0.0035), (1.0, 0.0), (0.7, -0.0004), (0.25, 0.0), (0.0, 0.0009),
+               (-0.02, 0.0028), (0.3, 0.0052), (1.0, 0.0065), (1.15, 0.0075))  # fmt: skip
+    rows = []
+    for height, depth in profile:
+        y = edge_y + sign * height * (gum_y - edge_y) + np.zeros_like(angle)
+        r = radius + depth
+        x = r * np.sin(angle) * 1.05
+        z = front - depth - radius * (1.0 - np.cos(angle)) * 1.1
+        rows.append(np.stack([x, y, z], -1))
+    grid = np.stack(rows)
+    positions = grid.reshape(-1, 3)
+    triangles = grid_triangles(*grid.shape[:2])
+    heights = np.repeat([h for h, _ in profile], len(angle))
+    gum = smoothstep(0.78, 0.95, heights)
+    shade = np.tile(_tooth_shading(arc), len(profile))
+    colors = (1 - gum)[:, None] * np.asarray(style.teeth) * shade[:, None] + gum[
+        :, None
+    ] * np.asarray(style.gums)
+    back = np.tile(np.abs(angle), len(profile))
+    occlusion = 1.0 - 0.65 * smoothstep(0.3, 1.0, back)
+    n = len(positions)
+    part = Part(
+        positions, triangles, colors, Material.TEETH,
+        np.zeros((n, 4), dtype=np.int32), np.zeros((n, 4)), occlusion=occlusion,
+    )  # fmt: skip
+    return _follow_jaw(part, np.full(n, 0.0 if upper else 1.0))
+
+
+def build_tongue(style: Style) -> Part:
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0105, 0.056), (0.0165, 0.0065, 0.024))
+    part = grid_part(
+        surface, np.linspace(-np.pi, np.pi, 17)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 9),
+        color=style.tongue, material=Material.MOUTH, joint=0, wrap=True,
+    )  # fmt: skip
+    part.occlusion = 0.35 + 0.65 * smoothstep(0.045, 0.078, part.positions[:, 2])
+    return _follow_jaw(part, np.ones(len(part.positions)))

@@ -1,0 +1,111 @@
+"""``laughlab render INPUT --out OUT.mp4|.png [--size WxH]``: the agent rendered offscreen."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from app.errors import CommandError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from app.agent.pose import PoseTrack
+    from app.render.camera import Camera
+    from app.render.offscreen import OffscreenRenderer
+
+SHEET_FRAMES = 8
+"""Frames of a PNG contact sheet, evenly spread over the animation."""
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"1280x720"`` → ``(1280, 720)``; raises CommandError for anything else."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts)
+    except ValueError:
+        raise CommandError(f"--size must be WIDTHxHEIGHT, e.g. 1280x720 (got {text!r})") from None
+    if not (16 <= width <= 7680 and 16 <= height <= 4320):
+        raise CommandError(f"--size {text!r} must be between 16x16 and 7680x4320")
+    return width, height
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "render",
+        help="render an animation or laugh request to MP4 video or a PNG contact sheet",
+        description=(
+            "Renders the agent offscreen (EGL). INPUT is an animation (.json/.npz from "
+            "'laughlab synth') or a laugh request (.json/.TextGrid/.lab/Greta folder), which is "
+            "synthesized with the default model. --out X.mp4 writes H.264 with the laugh's "
+            "sound; --out X.png writes a contact sheet of frames."
+        ),
+    )
+    parser.add_argument("input", type=Path, help="animation file or laugh request")
+    parser.add_argument("--out", type=Path, required=True, help="output .mp4 or .png")
+    parser.add_argument("--size", default="1280x720", help="frame size WxH (default 1280x720)")
+    parser.add_argument(
+        "--view", choices=("front", "side", "three-quarter"), default="front", help="camera"
+    )
+    parser.add_argument("--samples", type=int, default=4, help="MSAA samples (0 = none)")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    suffix = args.out.suffix.lower()
+    if suffix not in {".mp4", ".png"}:
+        raise CommandError(f"{args.out}: --out must end in .mp4 or .png (got {suffix!r})")
+    if not 0 <= args.samples <= 16:
+        raise CommandError(f"--samples={args.samples} must be in 0..16")
+    size = parse_size(args.size)
+    from app.render.inputs import laugh_sound, load_performance
+
+    performance = load_performance(args.input)
+    if performance.animation.n_frames == 0:
+        raise CommandError(f"{args.input}: the animation has no frames")
+    from app.agent.model import build_agent
+    from app.agent.pose import PoseTrack
+    from app.render.camera import preset
+    from app.render.offscreen import OffscreenRenderer
+
+    model = build_agent()
+    track = PoseTrack(model, performance.animation)
+    renderer = OffscreenRenderer(model, size, samples=args.samples)
+    camera = preset(args.view)
+    if suffix == ".png":
+        _write_sheet(args.out, renderer, track, camera)
+    else:
+        _write_video(args.out, renderer, track, camera, laugh_sound(performance))
+    print(f"wrote {args.out} ({track.n_frames} frames at {track.fps:g} fps, {size[0]}x{size[1]})")
+    return 0
+
+
+def _write_sheet(path: Path, renderer: OffscreenRenderer, track: PoseTrack, camera: Camera) -> None:
+    import numpy as np
+    from PIL import Image
+
+    from app.render.offscreen import contact_sheet
+
+    count = min(SHEET_FRAMES, track.n_frames)
+    frames = np.linspace(0, track.n_frames - 1, count).round().astype(int)
+    images = [renderer.render(track.pose(int(f)), camera) for f in frames]
+    Image.fromarray(contact_sheet(images, columns=4)).save(path)
+
+
+def _write_video(
+    path: Path,
+    renderer: OffscreenRenderer,
+    track: PoseTrack,
+    camera: Camera,
+    audio: np.ndarray | None,
+) -> None:
+    from tqdm import tqdm
+
+    from app.render.video import write_mp4
+
+    frames = (
+        renderer.render(track.pose(i), camera)
+        for i in tqdm(range(track.n_frames), desc="render", unit="frame", leave=False)
+    )
+    write_mp4(path, frames, size=renderer.size, fps=track.fps, audio=audio)

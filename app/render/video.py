@@ -1,0 +1,68 @@
+"""MP4 export: H.264 frames at the animation's rate with the laugh's sound muxed in sync."""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+from app.errors import CommandError
+
+
+def write_mp4(
+    path: Path,
+    frames: Iterable[np.ndarray],
+    *,
+    size: tuple[int, int],
+    fps: float,
+    audio: np.ndarray | None = None,
+    sample_rate: int = 44100,
+) -> None:
+    """Encode RGB frames [shape=(H, W, 3)] to ``path``; ``audio`` (mono, t = 0 at frame 0) is
+    muxed as AAC and cut to the video's length."""
+    import imageio_ffmpeg
+
+    from synthesis.audio import write_wav
+
+    if size[0] % 2 or size[1] % 2:
+        raise CommandError(f"video size {size[0]}x{size[1]} must have even width and height")
+    with tempfile.TemporaryDirectory() as folder:
+        audio_path = None
+        if audio is not None:
+            audio_path = str(Path(folder) / "laugh.wav")
+            write_wav(Path(audio_path), np.asarray(audio, dtype=float), sample_rate)
+        writer = imageio_ffmpeg.write_frames(
+            str(path),
+            size,
+            fps=fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            quality=None,
+            bitrate=None,
+            macro_block_size=2,
+            audio_path=audio_path,
+            audio_codec="aac" if audio_path else None,
+            output_params=["-crf", "18", "-preset", "veryfast", "-shortest"],
+            ffmpeg_log_level="error",
+        )
+        writer.send(None)
+        for frame in frames:
+            writer.send(np.ascontiguousarray(frame))
+        writer.close()
+
+
+def probe(path: Path) -> str:
+    """ffmpeg's description of a media file (its ``-i`` report), for checks and tests."""
+    import subprocess
+
+    import imageio_ffmpeg
+
+    result = subprocess.run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-i", str(path)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return result.stderr
