@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Self
 
 import numpy as np
 
@@ -285,7 +286,7 @@ class Track:
     @classmethod
     def from_names(
         cls, fps: float, names: Sequence[str], units: Sequence[str], values: np.ndarray
-    ) -> Track:
+    ) -> Self:
         if len(names) != len(units):
             raise SynthesisError(f"{len(names)} channel names but {len(units)} units")
         return cls(fps, tuple(Channel(n, u) for n, u in zip(names, units, strict=True)), values)

@@ -1,0 +1,74 @@
+"""``laughlab synth INPUT --out OUT``: a laugh request → an animation file (format by suffix)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from app.errors import CommandError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "synth",
+        help="synthesize a laugh's animation",
+        description=(
+            "Synthesizes the lips/jaw (contextual Gaussian models), head/eyebrows (segment "
+            "concatenation) and torso/shoulders (PD control) of a laugh request and writes them "
+            "as .json, .npz, Greta .fap/.bap, .bvh or ARKit .csv (chosen by OUT's suffix)."
+        ),
+    )
+    parser.add_argument("input", type=Path, help="laugh request: .TextGrid, .lab, .json or folder")
+    parser.add_argument("--out", type=Path, required=True, help="output animation file")
+    parser.add_argument("--wav", type=Path, help="recording whose prosody (Praat) drives the lips")
+    parser.add_argument(
+        "--model", type=Path, help="model file from `laughlab train` (default: shipped)"
+    )
+    parser.add_argument("--fps", type=float, default=25.0, help="frames per second (default 25)")
+    parser.add_argument(
+        "--selection",
+        choices=("viterbi", "greedy"),
+        default="viterbi",
+        help="head/eyebrow segment choice: exact minimum (viterbi) or the paper's greedy pass",
+    )
+    parser.add_argument(
+        "--smoother",
+        choices=("boundary", "mlpg"),
+        default="boundary",
+        help="lip/jaw trajectory: boundary-smoothed means or MLPG",
+    )
+    parser.add_argument("--intensity", type=float, help="override the request's intensity (0-1)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the noise and idle motion")
+    parser.add_argument("--report", action="store_true", help="print a JSON report line")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from synthesis.formats import EXPORT_SUFFIXES, write_animation
+    from synthesis.io import read_request
+    from synthesis.realize import load_model_or_default, realize_with_report
+
+    if args.out.suffix.lower() not in EXPORT_SUFFIXES:
+        raise CommandError(
+            f"{args.out}: unknown output format {args.out.suffix!r} "
+            f"(use one of {', '.join(EXPORT_SUFFIXES)})"
+        )
+    if not 1.0 <= args.fps <= 240.0:
+        raise CommandError(f"--fps={args.fps:g} must be in 1..240")
+    request = read_request(args.input, wav=args.wav, intensity=args.intensity)
+    model = load_model_or_default(args.model)
+    animation, report = realize_with_report(
+        request,
+        model,
+        fps=args.fps,
+        selection=args.selection,
+        smoother=args.smoother,
+        seed=args.seed,
+    )
+    write_animation(animation, args.out)
+    if args.report:
+        print(json.dumps(report.to_dict()))
+    else:
+        print(f"wrote {args.out} ({animation.n_frames} frames at {args.fps:g} fps)")
+    return 0

@@ -1,0 +1,158 @@
+"""The realizer: one laugh request → the full animation; and its live (streamed) form."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from synthesis import Animation, LaughRequest, Phoneme, SynthesisError
+from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS, LIP_JAW_CHANNELS, body_channels
+from synthesis.io import read_request
+from synthesis.realize import realize, realize_with_report, with_prosody
+from synthesis.resources import ASSETS
+from synthesis.stream import LaughStream
+
+LAUGHLAB = str(Path(sys.executable).parent / "laughlab")
+DEMO = ASSETS / "laughs" / "demo-laugh.json"
+
+
+@pytest.fixture(scope="module")
+def laugh() -> LaughRequest:
+    return with_prosody(read_request(DEMO))
+
+
+@pytest.mark.parametrize("fps", [10.0, 25.0, 60.0, 120.0])
+def test_every_channel_is_finite_with_the_right_frame_count(
+    laugh: LaughRequest, fps: float
+) -> None:
+    animation = realize(laugh, fps=fps)
+    assert animation.n_frames == round(laugh.duration * fps)
+    assert np.isfinite(animation.values).all()
+    for name in (*LIP_JAW_CHANNELS, *EYEBROW_CHANNELS, *HEAD_CHANNELS, *body_channels()):
+        assert name in animation.names
+    for name in ("lift_l_cheek", "close_b_l_eyelid", "close_t_l_eyelid"):
+        assert name in animation.names
+
+
+def test_the_jaw_opens_on_calls_and_the_face_laughs(laugh: LaughRequest) -> None:
+    animation = realize(laugh, fps=100.0)
+    times = np.arange(animation.n_frames) / 100.0
+    bounds = laugh.boundaries
+    labels = np.array(laugh.labels)[np.searchsorted(bounds, times, side="right") - 1]
+    jaw = animation.column("open_jaw")
+    assert jaw[labels == "a"].mean() > jaw[labels == "silence"].mean() + 50
+    cheek = animation.column("lift_l_cheek")
+    assert cheek[animation.n_frames // 2] > 100  # Duchenne cheek raise mid-laugh
+    assert cheek[0] < 20
+
+
+def test_intensity_brings_the_frown_and_closes_the_eyes(laugh: LaughRequest) -> None:
+    def at(intensity: float) -> Animation:
+        request = LaughRequest(laugh.phonemes, prosody=laugh.prosody, intensity=intensity)
+        return realize(request, idle=False)
+
+    mild, strong = at(0.3), at(1.0)
+    middle = mild.n_frames // 2
+    assert strong.column("close_t_l_eyelid")[middle] > mild.column("close_t_l_eyelid")[middle] + 200
+    assert strong.column("squeeze_l_eyebrow")[middle] > mild.column("squeeze_l_eyebrow")[middle]
+    assert strong.column("lift_l_cheek")[middle] > 2 * mild.column("lift_l_cheek")[middle]
+
+
+def test_torso_follows_the_head_never_against_it(laugh: LaughRequest) -> None:
+    animation = realize(laugh, fps=50.0, idle=False)
+    head = animation.column("head_pitch")
+    torso = animation.column("vt3.pitch")
+    assert np.corrcoef(head, torso)[0, 1] > 0.5
+
+
+def test_viterbi_cost_is_at_most_greedy(laugh: LaughRequest) -> None:
+    _, exact = realize_with_report(laugh, selection="viterbi")
+    _, greedy = realize_with_report(laugh, selection="greedy")
+    assert exact.cost <= greedy.cost + 1e-9
+    assert exact.frames == greedy.frames
+
+
+def test_mlpg_smoother_gives_a_smooth_close_trajectory(laugh: LaughRequest) -> None:
+    plain = realize(laugh, fps=100.0, idle=False).column("open_jaw")
+    smooth = realize(laugh, fps=100.0, idle=False, smoother="mlpg").column("open_jaw")
+    assert np.abs(np.diff(smooth, 2)).mean() < np.abs(np.diff(plain, 2)).mean()
+    assert np.sqrt(np.mean((smooth - plain) ** 2)) < 0.25 * plain.std()
+
+
+@pytest.mark.parametrize("fps", [25.0, 60.0])
+def test_stream_matches_the_offline_animation(laugh: LaughRequest, fps: float) -> None:
+    offline = realize(laugh, fps=fps, seed=4)
+    stream = LaughStream(laugh, fps=fps, seed=4)
+    assert stream.names == offline.names
+    rows = [stream.next_frame() for _ in range(10)]
+    rows.extend(stream.frames_until(1e9))
+    assert stream.done
+    np.testing.assert_allclose(np.array(rows), offline.values, atol=1e-9)
+    with pytest.raises(SynthesisError, match="only"):
+        stream.next_frame()
+
+
+def test_frames_until_follows_the_clock(laugh: LaughRequest) -> None:
+    stream = LaughStream(laugh, fps=25.0)
+    assert stream.frames_until(0.0).shape[0] == 1
+    assert stream.frames_until(0.5).shape[0] == 12  # frames 1..12 (t = 0.04 .. 0.48)
+    assert stream.frames_until(0.5).shape[0] == 0
+
+
+def test_a_one_phoneme_request_and_an_unseen_class_work() -> None:
+    for label in ("vowel", "silence", "glotstop"):
+        animation = realize(LaughRequest((Phoneme(label, 0.5),), intensity=0.5))
+        assert animation.n_frames == 12
+        assert np.isfinite(animation.values).all()
+
+
+def test_bad_options_are_refused(laugh: LaughRequest) -> None:
+    with pytest.raises(SynthesisError, match="selection='best'"):
+        realize(laugh, selection="best")  # type: ignore[arg-type]
+    with pytest.raises(SynthesisError, match="fps=0"):
+        realize(laugh, fps=0.0)
+
+
+@pytest.mark.parametrize("suffix", [".json", ".npz", ".fap", ".bap", ".bvh", ".csv"])
+def test_synth_command_writes_every_format(tmp_path: Path, suffix: str) -> None:
+    out = tmp_path / f"laugh{suffix}"
+    done = subprocess.run(
+        [LAUGHLAB, "synth", str(DEMO), "--out", str(out), "--report"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    assert report["selection"] == "viterbi"
+    assert report["frames"] == 73
+    assert report["cost"] >= 0
+    assert report["synth_ms"] > 0
+    assert out.stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--out", "x.mp3"],
+        ["--out", "x.json", "--fps", "0"],
+        ["--out", "x.json", "--model", "missing.npz"],
+    ],
+)
+def test_synth_bad_options_are_one_line(tmp_path: Path, args: list[str]) -> None:
+    done = subprocess.run(
+        [LAUGHLAB, "synth", str(DEMO), *args],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        check=False,
+    )
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith("laughlab: error: ")
