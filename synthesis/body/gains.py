@@ -58,10 +58,10 @@ class PDGains:
     shoulder_kp: float = SHOULDER_OMEGA**2
     shoulder_kd: float = 2.0 * SHOULDER_OMEGA
     torso_share: float = 0.35
-    shoulder_gain: float = 0.05
-    noise_amplitude: float = 0.012
+    shoulder_gain: float = 0.08
+    noise_amplitude: float = 0.02
     noise_relative: float = 0.3
-    noise_frequency: float = 0.3
+    noise_frequency: float = 0.4
 
     def __post_init__(self) -> None:
         for item in fields(self):

@@ -7,7 +7,7 @@ from typing import Final
 import numpy as np
 
 LATTICE: Final[int] = 256
-"""Lattice period: the noise repeats every 256 units (14 minutes at the default 0.3 Hz)."""
+"""Lattice period: the noise repeats every 256 units (about 11 minutes at the default 0.4 Hz)."""
 
 
 class PerlinNoise1D:
