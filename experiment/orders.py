@@ -5,8 +5,8 @@ orders of the four conditions, 8 alternate; with all 8, participant ``p`` gets o
 ``((p - 1) mod 8) + 1``, so each condition appears twice in each position, each possible
 transition three times, and half the participants start by speaking.
 
-Riddles are counterbalanced too: with the ``rotate`` scheme participant ``p`` tells or hears
-riddle ``(i + p - 2) mod R`` at position ``i`` (1-based), a Latin square over the riddles.
+Riddles are counterbalanced too (:func:`riddle_indices_for`): in every 8 participants each
+riddle meets each condition twice and each position twice.
 """
 
 from __future__ import annotations
@@ -85,16 +85,25 @@ def order_number_for(participant: int, n_orders: int) -> int:
     return (participant - 1) % n_orders + 1
 
 
-def riddle_indices_for(
-    participant: int, n_riddles: int, *, scheme: str = "rotate"
-) -> tuple[int, ...]:
-    """Which riddle (0-based index) each of the four positions gets for participant ``p``.
+RIDDLE_SHIFTS = (0, 1, 2, 3, 1, 0, 3, 2)
+"""Riddle shift of participants 1..8 (then again): with the 8 orders, each riddle meets each
+condition twice and each position twice in every 8 participants (found by exhaustive search)."""
 
-    ``rotate`` shifts the riddle list by one per participant (a Latin square over 4 riddles);
-    ``fixed`` gives every participant the riddles in the configured order.
+
+def riddle_indices_for(
+    participant: int, conditions: Sequence[str], n_riddles: int, *, scheme: str = "rotate"
+) -> tuple[int, ...]:
+    """Which riddle (0-based index) each position of participant ``participant`` gets.
+
+    ``rotate`` ties riddles to conditions through a shift that changes with the participant:
+    condition ``c`` gets riddle ``(index(c) + shift) mod R`` with the shift of
+    :data:`RIDDLE_SHIFTS`, so riddles are balanced over conditions and positions in every 8
+    participants of the default orders. ``fixed`` tells the riddles in the configured order.
     """
-    shift = (participant - 1) if scheme == "rotate" else 0
-    return tuple((position + shift) % n_riddles for position in range(len(CONDITIONS)))
+    if scheme == "fixed":
+        return tuple(position % n_riddles for position in range(len(conditions)))
+    shift = RIDDLE_SHIFTS[(participant - 1) % len(RIDDLE_SHIFTS)]
+    return tuple((CONDITIONS.index(code) + shift) % n_riddles for code in conditions)
 
 
 @dataclass(frozen=True, slots=True)

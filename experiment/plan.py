@@ -58,8 +58,9 @@ def make_plan(config: StudyConfig, participant: str, number: int) -> Plan:
     """The plan of participant ``participant``, the ``number``-th of the study (1-based).
 
     An assignment in the configuration (``[orders.participants]``) wins; otherwise participant
-    number ``p`` gets order ``((p - 1) mod n) + 1`` of the configured list. Riddles rotate with
-    ``p`` (or stay in the configured order with ``orders.riddles = "fixed"``).
+    number ``p`` gets order ``((p - 1) mod n) + 1`` of the configured list. Riddles follow
+    :func:`~experiment.orders.riddle_indices_for` (or the configured order with
+    ``orders.riddles = "fixed"``).
     """
     check_participant_id(participant)
     orders = config.orders
@@ -70,7 +71,7 @@ def make_plan(config: StudyConfig, participant: str, number: int) -> Plan:
     else:
         order = order_number_for(number, len(orders.orders))
         conditions = orders.orders[order - 1]
-    riddles = riddle_indices_for(number, len(config.riddles), scheme=orders.riddles)
+    riddles = riddle_indices_for(number, conditions, len(config.riddles), scheme=orders.riddles)
     trials = tuple(
         Trial(position, condition, config.riddles[riddles[position - 1]])
         for position, condition in enumerate(conditions, start=1)
