@@ -209,3 +209,23 @@ def scores_table(result: Mapping[str, Mapping[str, float]]) -> str:
     for name, score in result.items():
         lines.append(f"{name:<{width}}  {score['rmse']:>11.2f}  {score['r']:>6.3f}")
     return "\n".join(lines)
+
+
+def setting_candidates() -> list[Candidate]:
+    """The comparison behind the shipped settings (``docs/lip-jaw-model.md``): each context,
+    then the back-off weight, the ridge and the boundary cross-fade around the defaults."""
+    from synthesis.lipjaw.context import CONTEXT_KINDS
+
+    candidates = [Candidate(f"context={kind}", LipJawModel(context=kind)) for kind in CONTEXT_KINDS]
+    candidates += [
+        Candidate(f"prior_frames={tau:g}", LipJawModel(prior_frames=tau))
+        for tau in (0.0, 2.0, 5.0, 25.0, 100.0)
+    ]
+    candidates += [
+        Candidate(f"ridge={ridge:g}", LipJawModel(ridge=ridge)) for ridge in (0.0, 0.1, 10.0)
+    ]
+    candidates += [
+        Candidate(f"boundary_seconds={b:g}", LipJawModel(boundary_seconds=b))
+        for b in (0.0, 0.01, 0.02, 0.04)
+    ]
+    return candidates
