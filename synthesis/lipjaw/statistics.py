@@ -16,6 +16,8 @@ from synthesis.errors import SynthesisError
 from synthesis.phonemes import PHONEMES
 
 STATISTICS_KEYS = ("counts", "y_omega", "omega_omega", "y_y")
+CORPUS_FPS = 25.0
+"""Frame rate of laughlab's corpora (the paper's 25 fps video)."""
 
 
 def velocities(x: np.ndarray, fps: float) -> np.ndarray:
@@ -94,7 +96,12 @@ class CGMStatistics:
         return self.counts.size
 
     def add(
-        self, x: np.ndarray, theta: np.ndarray, labels: np.ndarray | Sequence[str], *, fps: float
+        self,
+        x: np.ndarray,
+        theta: np.ndarray,
+        labels: np.ndarray | Sequence[str],
+        *,
+        fps: float = CORPUS_FPS,
     ) -> CGMStatistics:
         """Add one contiguous stretch of frames (an episode); returns ``self``.
 
@@ -106,7 +113,7 @@ class CGMStatistics:
         labels : np.ndarray [shape=(T,)]
             Class index (or pseudo-phoneme label) of each frame.
         fps : float
-            Frame rate of ``x``, for the velocities.
+            Frame rate of ``x``, for the velocities (default: the 25 fps of laughlab's corpora).
         """
         x, theta = np.asarray(x, dtype=float), np.asarray(theta, dtype=float)
         classes = class_indices(labels, self.n_classes)
