@@ -144,7 +144,10 @@ class SegmentLibrary:
             ("last_normalized", frames[offsets[1:] - 1] / scales),
         ):
             object.__setattr__(self, name, _readonly(value))
+        # All 14 views up front: selection then only reads (no first-call latency, no races).
         object.__setattr__(self, "_views", {})
+        for label in PHONEMES:
+            self.view(label)
 
     @property
     def n_segments(self) -> int:
