@@ -63,6 +63,20 @@ class Speech:
         return len(self.samples) / self.sample_rate
 
 
+class _EspeakVoice(ctypes.Structure):
+    _fields_ = (
+        ("name", ctypes.c_char_p),
+        ("languages", ctypes.c_void_p),
+        ("identifier", ctypes.c_char_p),
+        ("gender", ctypes.c_ubyte),
+        ("age", ctypes.c_ubyte),
+        ("variant", ctypes.c_ubyte),
+        ("xx1", ctypes.c_ubyte),
+        ("score", ctypes.c_int),
+        ("spare", ctypes.c_void_p),
+    )
+
+
 class _EspeakEvent(ctypes.Structure):
     _fields_ = (
         ("type", ctypes.c_int),
@@ -98,10 +112,37 @@ class _Espeak:
         if self.sample_rate <= 0:
             raise ExperimentError(f"espeak-ng failed to start (code {self.sample_rate})")
         self.lock = threading.Lock()
+        self.voices, self.variants = self._known_voices()
         self._chunks: list[bytes] = []
         self._events: list[tuple[int, str]] = []
         self._callback = _CALLBACK(self._collect)  # kept referenced: C holds the pointer
         self.lib.espeak_SetSynthCallback(self._callback)
+
+    def _known_voices(self) -> tuple[set[str], set[str]]:
+        """Names, identifiers and languages of the installed voices; the variant names."""
+        self.lib.espeak_ListVoices.restype = ctypes.POINTER(ctypes.POINTER(_EspeakVoice))
+        listed = self.lib.espeak_ListVoices(None)
+        names: set[str] = set()
+        index = 0
+        while listed[index]:
+            voice = listed[index].contents
+            for text in (voice.name, voice.identifier):
+                if text:
+                    names.update({text.decode().lower(), text.decode().lower().rsplit("/", 1)[-1]})
+            names.update(_languages(voice.languages))
+            index += 1
+        path = ctypes.c_char_p()
+        self.lib.espeak_Info(ctypes.byref(path))
+        folder = Path(path.value.decode()) / "voices" / "!v" if path.value else None
+        variants = (
+            {p.name.lower() for p in folder.iterdir()} if folder and folder.is_dir() else set()
+        )
+        return names, variants
+
+    def check_voice(self, voice: str) -> None:
+        base, _, variant = voice.lower().partition("+")
+        if base not in self.voices or (variant and self.variants and variant not in self.variants):
+            raise ExperimentError(f"espeak-ng has no voice {voice!r}")
 
     def _collect(self, wav: ctypes._Pointer, count: int, events: ctypes._Pointer) -> int:
         if count > 0:
@@ -116,6 +157,7 @@ class _Espeak:
         return 0
 
     def speak(self, text: str, *, voice: str, rate: int, pitch: int) -> Speech:
+        self.check_voice(voice)
         with self.lock:
             if self.lib.espeak_SetVoiceByName(voice.encode()) != 0:
                 raise ExperimentError(f"espeak-ng has no voice {voice!r}")
@@ -131,6 +173,19 @@ class _Espeak:
             events = list(self._events)
         samples = pcm.astype(np.float64) / 32768.0
         return _speech(samples, self.sample_rate, events)
+
+
+def _languages(pointer: int | None) -> set[str]:
+    """espeak-ng's language list: (priority byte, NUL-terminated name) pairs, then a zero byte."""
+    found: set[str] = set()
+    if not pointer:
+        return found
+    offset = 0
+    while ctypes.string_at(pointer + offset, 1) != b"\0":  # a zero priority ends the list
+        name = ctypes.string_at(pointer + offset + 1)
+        found.add(name.decode("utf-8", "replace").lower())
+        offset += len(name) + 2
+    return found
 
 
 def _speech(samples: np.ndarray, sample_rate: int, events: list[tuple[int, str]]) -> Speech:
