@@ -32,6 +32,12 @@ def cli() -> Callable[..., subprocess.CompletedProcess[str]]:
 
 
 @pytest.fixture(scope="session")
+def laughlab_script() -> Path:
+    """The installed ``laughlab`` console script (for processes a test must kill)."""
+    return LAUGHLAB
+
+
+@pytest.fixture(scope="session")
 def studies() -> Path:
     """The folder of the shipped studies."""
     return STUDIES
