@@ -70,6 +70,7 @@ def test_the_same_seed_gives_the_same_answers(
 
 
 def test_kill_minus_nine_loses_nothing_and_the_rerun_completes(
+    *,
     tmp_path: Path,
     studies: Path,
     speech_cache: SpeechCache,
