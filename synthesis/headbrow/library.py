@@ -112,6 +112,9 @@ class SegmentLibrary:
         Intensity of the episode each segment was cut from.
     scales : np.ndarray [shape=(11,)]
         Per-channel normalisation (the channel's standard deviation over ``frames``).
+
+    Derived on construction: ``first_normalized`` and ``last_normalized`` [shape=(S, 11)],
+    ``intensity_slope`` [shape=(11,)] (see :func:`_intensity_slope`) and the per-class views.
     """
 
     frames: np.ndarray = field(repr=False)
@@ -122,6 +125,7 @@ class SegmentLibrary:
     scales: np.ndarray
     first_normalized: np.ndarray = field(init=False, repr=False)
     last_normalized: np.ndarray = field(init=False, repr=False)
+    intensity_slope: np.ndarray = field(init=False, repr=False)
     _views: dict[str, ClassView] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -142,6 +146,7 @@ class SegmentLibrary:
             ("scales", scales),
             ("first_normalized", frames[offsets[:-1]] / scales),
             ("last_normalized", frames[offsets[1:] - 1] / scales),
+            ("intensity_slope", _intensity_slope(frames, offsets, durations, intensities)),
         ):
             object.__setattr__(self, name, _readonly(value))
         # All 14 views up front: selection then only reads (no first-call latency, no races).
@@ -228,6 +233,23 @@ class SegmentLibrary:
             intensities=np.asarray(arrays["intensities"]),
             scales=np.asarray(arrays["scales"]),
         )
+
+
+def _intensity_slope(
+    frames: np.ndarray, offsets: np.ndarray, durations: np.ndarray, intensities: np.ndarray
+) -> np.ndarray:
+    """Change of the mean pose per unit of episode intensity [shape=(11,)] (raw units).
+
+    The duration-weighted least-squares slope of each segment's mean position on its episode's
+    intensity: in the corpus strong laughs tilt the head back and frown, a posture that
+    scaling alone cannot produce from a calm segment. 0 if intensities do not vary.
+    """
+    means = np.add.reduceat(frames, offsets[:-1], axis=0) / np.diff(offsets)[:, None]
+    centred = intensities - np.average(intensities, weights=durations)
+    spread = float(np.sum(durations * centred * centred))
+    if spread < 1e-9 * float(np.sum(durations)):
+        return np.zeros(frames.shape[1])
+    return (durations * centred) @ (means - np.average(means, axis=0, weights=durations)) / spread
 
 
 def _checked(

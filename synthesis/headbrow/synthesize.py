@@ -8,10 +8,12 @@ Stretching
     and still starts at the segment's first position and ends at its last, as the continuity
     cost assumed.
 Intensity
-    The paper has no intensity here; the corpus shows head and brow movements growing with the
-    laugh's intensity, roughly in proportion to ``INTENSITY_OFFSET + intensity``. Each segment
-    is scaled (around the neutral pose 0) by the ratio of that factor for the request and for
-    the episode the segment came from, clipped to [0.5, 2].
+    The paper has none here. In the corpus, head and brow movements grow with the laugh's
+    intensity, roughly in proportion to ``INTENSITY_OFFSET + intensity``, and strong laughs
+    tilt the head back and frown. Each segment is scaled (around the neutral pose 0) by the
+    ratio of that factor for the request and for the episode the segment came from, clipped to
+    [0.5, 2], then shifted by ``library.intensity_slope · (request − episode intensity)``, the
+    corpus's change of mean pose with intensity.
 Smoothing
     At each join the jump ``Δ = first(s_k) − last(s_{k−1})`` is split in two linear ramps over
     ``smoothing_s`` centred on the boundary: the end of ``s_{k−1}`` is raised by up to Δ/2 and
@@ -87,7 +89,7 @@ def render_selection(
     *,
     fps: float,
     smoothing_s: float = DEFAULT_SMOOTHING_S,
-    scale_intensity: bool = True,
+    apply_intensity: bool = True,
 ) -> Track:
     """The motion of an existing :class:`Selection` (see the module notes).
 
@@ -104,18 +106,19 @@ def render_selection(
         )
     if indices.size and (indices.min() < 0 or indices.max() >= library.n_segments):
         raise SynthesisError(f"selection refers to segments outside the library ({indices})")
-    gains = _intensity_gains(library, indices, request.intensity, enabled=scale_intensity)
-    times = np.arange(round(request.duration * rate)) / rate
-    values = (
-        _stretched(library, indices, request.boundaries, times)
-        * gains[_phoneme_of(request.boundaries, times)][:, None]
+    gains, shifts = _intensity_transform(
+        library, indices, request.intensity, enabled=apply_intensity
     )
+    times = np.arange(round(request.duration * rate)) / rate
+    phoneme = _phoneme_of(request.boundaries, times)
+    values = _stretched(library, indices, request.boundaries, times)
+    values = values * gains[phoneme][:, None] + shifts[phoneme]
     if window > 0 and indices.size > 1:
+        first = library.frames[library.offsets[indices]] * gains[:, None] + shifts
+        last = library.frames[library.offsets[indices + 1] - 1] * gains[:, None] + shifts
         _smooth_joins(
             values,
-            library=library,
-            indices=indices,
-            gains=gains,
+            jumps=first[1:] - last[:-1],
             joins=request.boundaries[1:-1],
             times=times,
             window=window,
@@ -166,30 +169,28 @@ def _stretched(
     return frames[start + low] * (1.0 - fraction) + frames[start + low + 1] * fraction
 
 
-def _intensity_gains(
+def _intensity_transform(
     library: SegmentLibrary, indices: np.ndarray, intensity: float, *, enabled: bool
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per chosen segment, the gain [shape=(K,)] and shift [shape=(K, 11)] for ``intensity``."""
     if not enabled:
-        return np.ones(indices.size)
-    ratio = (INTENSITY_OFFSET + intensity) / (INTENSITY_OFFSET + library.intensities[indices])
-    return np.clip(ratio, *INTENSITY_GAIN_RANGE)
+        return np.ones(indices.size), np.zeros((indices.size, len(HEAD_BROW_CHANNELS)))
+    source = library.intensities[indices]
+    ratio = (INTENSITY_OFFSET + intensity) / (INTENSITY_OFFSET + source)
+    shifts = np.outer(intensity - source, library.intensity_slope)
+    return np.clip(ratio, *INTENSITY_GAIN_RANGE), shifts
 
 
 def _smooth_joins(
     values: np.ndarray,
     *,
-    library: SegmentLibrary,
-    indices: np.ndarray,
-    gains: np.ndarray,
+    jumps: np.ndarray,
     joins: np.ndarray,
     times: np.ndarray,
     window: float,
 ) -> None:
-    """Split each join's jump into two linear ramps of ``window / 2`` (in place)."""
+    """Split each join's jump [shape=(K − 1, 11)] into two linear ramps (in place)."""
     half = window / 2.0
-    last = library.frames[library.offsets[indices[:-1] + 1] - 1] * gains[:-1, None]
-    first = library.frames[library.offsets[indices[1:]]] * gains[1:, None]
-    jumps = first - last
     low = np.searchsorted(times, joins - half, side="right")
     high = np.searchsorted(times, joins + half, side="left")
     counts = high - low

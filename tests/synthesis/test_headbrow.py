@@ -323,7 +323,7 @@ def test_a_very_long_phoneme_plays_its_segment_back_and_forth(
     request = request_of([("a", 0.1), ("silence", 5.0), ("a", 0.1)])
     selection = select_segments(library, request)
     track = render_selection(
-        library, request, selection, fps=25, smoothing_s=0.0, scale_intensity=False
+        library, request, selection, fps=25, smoothing_s=0.0, apply_intensity=False
     )
     assert track.n_frames == 130
     long = selection.indices[1]
@@ -350,12 +350,43 @@ def test_pass_counts_keep_every_pass_within_the_stretch_limit() -> None:
     assert np.all((count == 1) | (phoneme / count >= segment - 1e-12))
 
 
-def test_intensity_scales_the_motion(library: SegmentLibrary) -> None:
+def test_intensity_scales_the_motion_and_brings_the_frown(library: SegmentLibrary) -> None:
     pairs = [("silence", 0.2), ("fricative", 0.07), ("a", 0.15), ("ic", 0.1), ("silence", 0.3)]
-    calm, chosen = synthesize_head_brow(library, request_of(pairs, intensity=0.1), fps=25)
-    strong, again = synthesize_head_brow(library, request_of(pairs, intensity=1.0), fps=25)
+    calm, chosen = synthesize_head_brow(library, request_of(pairs * 3, intensity=0.1), fps=25)
+    strong, again = synthesize_head_brow(library, request_of(pairs * 3, intensity=1.0), fps=25)
     assert chosen == again
-    assert np.abs(strong.values).mean() > 1.5 * np.abs(calm.values).mean()
+    assert strong.values.std(axis=0).mean() > 1.2 * calm.values.std(axis=0).mean()
+    # Strong laughs tilt the head back (negative pitch) and frown (brows squeezed, inner down).
+    assert library.intensity_slope[HEAD_BROW_CHANNELS.index("head_pitch")] < 0
+    assert library.intensity_slope[HEAD_BROW_CHANNELS.index("squeeze_l_eyebrow")] > 0
+    for name, sign in (("head_pitch", -1), ("squeeze_l_eyebrow", 1), ("squeeze_r_eyebrow", 1)):
+        assert sign * (strong.column(name).mean() - calm.column(name).mean()) > 0, name
+
+
+def test_intensity_slope_is_the_pose_change_per_unit_intensity(rng: np.random.Generator) -> None:
+    flat = synthetic_library(rng, {"a": 50})
+    tilt = np.arange(11.0) - 5.0
+    lengths = np.diff(flat.offsets)
+    frames = flat.frames + np.repeat(np.outer(flat.intensities, tilt), lengths, axis=0)
+    sloped = SegmentLibrary(
+        frames=frames,
+        offsets=flat.offsets,
+        durations=flat.durations,
+        labels=flat.labels,
+        intensities=flat.intensities,
+        scales=flat.scales,
+    )
+    np.testing.assert_allclose(sloped.intensity_slope - flat.intensity_slope, tilt, atol=1e-9)
+    same = synthetic_library(rng, {"a": 5})
+    constant = SegmentLibrary(
+        frames=same.frames,
+        offsets=same.offsets,
+        durations=same.durations,
+        labels=same.labels,
+        intensities=np.full(5, 0.5),
+        scales=same.scales,
+    )
+    np.testing.assert_array_equal(constant.intensity_slope, 0.0)
 
 
 def test_default_corpus_library_beats_random_choice(library: SegmentLibrary) -> None:
