@@ -195,8 +195,13 @@ class LipJawModel:
             ``round(request.duration * fps)`` frames of :data:`~synthesis.faps.LIP_JAW_CHANNELS`.
         """
         self._require_fitted()
-        if not (isinstance(fps, int | float) and math.isfinite(fps) and 1 <= fps <= 1000):
+        try:
+            rate = float(fps)
+        except (TypeError, ValueError):
+            raise SynthesisError(f"fps={fps!r} must be a number in 1..1000") from None
+        if not (math.isfinite(rate) and 1 <= rate <= 1000):
             raise SynthesisError(f"fps={fps!r} must be in 1..1000")
+        fps = rate
         if smoother not in ("boundary", "mlpg"):
             raise SynthesisError(f"smoother={smoother!r} must be 'boundary' or 'mlpg'")
         times = np.arange(round(request.duration * fps)) / fps
