@@ -9,7 +9,7 @@ from app.agent.skeleton import JOINT_INDEX, REST_POSITIONS, blend_weights
 from app.agent.style import Style
 
 SPINE_LEVELS = [(1.05, "vl2"), (1.2, "vt10"), (1.3, "vt6"), (1.39, "vt3")]
-NECK_LEVELS = [(1.43, "vt3"), (1.5, "vc4"), (1.575, "skullbase")]
+NECK_LEVELS = [(1.45, "vt3"), (1.51, "vc4"), (1.575, "skullbase")]
 NECK_RADII = (0.054, 0.049)
 
 
@@ -38,7 +38,7 @@ def _torso_section(u: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Torso surface: ``t`` from the waist (0) over the shoulders to the neckline (1)."""
     chest = t < 0.8
     s = np.clip(t / 0.8, 0.0, 1.0)
-    y_body = 1.08 + s * (1.435 - 1.08) - 0.03 * smoothstep(0.85, 1.0, s) * np.abs(np.sin(u)) ** 6
+    y_body = 1.08 + s * (1.458 - 1.08) - 0.03 * smoothstep(0.85, 1.0, s) * np.abs(np.sin(u)) ** 6
     half_width = 0.145 + 0.03 * smoothstep(0.55, 0.95, s) + 0.012 * np.sin(np.pi * s)
     depth = (
         0.095
@@ -48,7 +48,7 @@ def _torso_section(u: np.ndarray, t: np.ndarray) -> np.ndarray:
     k = np.clip((t - 0.8) / 0.2, 0.0, 1.0)
     rx, rz = NECK_RADII
     neck_width, neck_depth = rx + 0.013, rz + 0.013
-    y_top = 1.435 + 0.04 * k**0.7
+    y_top = 1.458 + 0.042 * k**0.7
     width = np.where(chest, half_width, (1 - k**0.7) * half_width + k**0.7 * neck_width)
     deep = np.where(chest, depth, (1 - k**0.7) * depth + k**0.7 * neck_depth)
     y = np.where(chest, y_body, y_top)
@@ -78,8 +78,8 @@ def build_torso(style: Style) -> Part:
 def _skin_torso(part: Part) -> None:
     x, y = part.positions[:, 0], part.positions[:, 1]
     joints, weights = blend_weights(y, SPINE_LEVELS)
-    shoulder = smoothstep(0.07, 0.15, np.abs(x)) * smoothstep(1.33, 1.43, y)
-    neck = smoothstep(1.452, 1.475, y) * 0.5
+    shoulder = smoothstep(0.07, 0.15, np.abs(x)) * smoothstep(1.35, 1.45, y)
+    neck = smoothstep(1.475, 1.5, y) * 0.5
     side = np.where(x >= 0, "l", "r")
     clavicle = np.array([JOINT_INDEX[f"{s}_acromioclavicular"] for s in side])
     weights[:, :2] *= (1.0 - shoulder - neck)[:, None]
@@ -121,7 +121,7 @@ def build_collar(style: Style) -> Part:
 
     def surface(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         tube = 0.0055
-        y = 1.474 + tube * np.sin(v) * 0.9
+        y = 1.499 + tube * np.sin(v) * 0.9
         grow = tube * (1 + np.cos(v))
         return np.stack(
             [

@@ -23,7 +23,7 @@ def _follow_jaw(part: Part, weight: np.ndarray) -> Part:
 
 def build_cavity(style: Style) -> Part:
     """A dark shell lining the mouth; its lower half follows the jaw."""
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.05), (0.024, 0.017, 0.03))
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.046), (0.024, 0.017, 0.026))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 21)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 12),
         color=style.mouth, material=Material.MOUTH, joint=0, wrap=True,
@@ -79,7 +79,7 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
 
 
 def build_tongue(style: Style) -> Part:
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0105, 0.056), (0.0165, 0.0065, 0.024))
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0105, 0.05), (0.0165, 0.0065, 0.021))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 17)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 9),
         color=style.tongue, material=Material.MOUTH, joint=0, wrap=True,

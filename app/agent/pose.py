@@ -150,3 +150,15 @@ class PoseTrack:
 
     def at(self, seconds: float) -> Pose:
         return self.pose(self.frame_at(seconds))
+
+
+def posed_positions(model: AgentModel, pose: Pose) -> np.ndarray:
+    """Vertex positions [shape=(N, 3)] after FAP deformation and skinning, on the CPU.
+
+    The same arithmetic as the vertex shader; used by tests and tools that need geometry.
+    """
+    rest = model.deformed_positions(pose.fap_values.astype(float))
+    mesh = model.mesh
+    homogeneous = np.hstack([rest, np.ones((len(rest), 1))])
+    blended = np.einsum("nk,nkab->nab", mesh.weights, pose.matrices.astype(float)[mesh.joints])
+    return np.einsum("nab,nb->na", blended, homogeneous)[:, :3]

@@ -59,6 +59,8 @@ def run(args: argparse.Namespace) -> int:
     if not 0 <= args.samples <= 16:
         raise CommandError(f"--samples={args.samples} must be in 0..16")
     size = parse_size(args.size)
+    if suffix == ".mp4" and (size[0] % 2 or size[1] % 2):
+        raise CommandError(f"--size {args.size}: H.264 video needs even width and height")
     from app.render.inputs import laugh_sound, load_performance
 
     performance = load_performance(args.input)

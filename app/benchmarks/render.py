@@ -1,0 +1,134 @@
+"""Rendering benchmarks: the full agent per frame offscreen (EGL) and in a window (Xvfb).
+
+``render_frame_ms_median`` / ``render_frame_ms_p95``: one laughing frame at 1280×720 with a
+different pose each time (FAP values and joint matrices uploaded), drawn and read back, without
+MSAA (what the window runs). ``window_fps``: frames per second of the window's main loop under
+a private Xvfb, measured in a child process (a GLX window cannot share a process with EGL).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from app.agent.model import AgentModel
+from app.agent.pose import Pose
+
+WINDOW_SCRIPT = """
+import time
+import numpy as np
+from app.agent.model import build_agent
+from app.agent.pose import pose_from_values
+from app.render.camera import preset
+from app.render.window import Window, WindowOptions
+
+model = build_agent()
+window = Window(model, WindowOptions(size=(1280, 720), vsync=False))
+poses = [pose_from_values(model, {"open_jaw": 50.0 * i, "head_yaw": 0.01 * i}) for i in range(10)]
+camera = preset("front")
+for i in range(5):
+    window.ctx.screen.use()
+    window.renderer.draw(poses[i % 10], camera, aspect=16 / 9)
+    window.swap()
+start, frames = time.perf_counter(), 0
+while frames < {frames}:
+    window.ctx.screen.use()
+    window.renderer.draw(poses[frames % 10], camera, aspect=16 / 9)
+    window.ctx.finish()
+    window.swap()
+    frames += 1
+print(frames / (time.perf_counter() - start))
+window.close()
+"""
+
+
+def _laugh_poses(model: AgentModel, count: int) -> list[Pose]:
+    from app.agent.pose import pose_from_values
+
+    phases = np.linspace(0, 2 * np.pi, count, endpoint=False)
+    return [
+        pose_from_values(
+            model,
+            {
+                "open_jaw": 250 + 250 * np.sin(p),
+                "raise_l_cornerlip": 150.0,
+                "raise_r_cornerlip": 150.0,
+                "stretch_l_cornerlip": 100.0,
+                "stretch_r_cornerlip": 100.0,
+                "lift_l_cheek": 150.0,
+                "lift_r_cheek": 150.0,
+                "head_pitch": -0.1 * np.sin(p),
+                "vt6.pitch": -0.03 * np.sin(p),
+            },
+        )
+        for p in phases
+    ]
+
+
+def _frame_times(repeats: int) -> np.ndarray:
+    from app.agent.model import build_agent
+    from app.render.camera import preset
+    from app.render.offscreen import OffscreenRenderer
+
+    model = build_agent()
+    renderer = OffscreenRenderer(model, (1280, 720), samples=0)
+    poses = _laugh_poses(model, 16)
+    camera = preset("front")
+    times = []
+    for i in range(repeats + 5):
+        started = time.perf_counter()
+        renderer.render(poses[i % len(poses)], camera)
+        times.append(time.perf_counter() - started)
+    renderer.release()
+    return np.array(times[5:]) * 1000.0
+
+
+def _window_fps(frames: int) -> float:
+    if shutil.which("Xvfb") is None:
+        return float("nan")
+    number = next(n for n in range(150, 250) if not Path(f"/tmp/.X11-unix/X{n}").exists())
+    server = subprocess.Popen(
+        [
+            "Xvfb",
+            f":{number}",
+            "-screen",
+            "0",
+            "1280x720x24",
+            "+extension",
+            "GLX",
+            "-nolisten",
+            "tcp",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 10
+        while not Path(f"/tmp/.X11-unix/X{number}").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        result = subprocess.run(
+            [sys.executable, "-c", WINDOW_SCRIPT.replace("{frames}", str(frames))],
+            capture_output=True,
+            text=True,
+            timeout=300,
+            check=False,
+            env={"DISPLAY": f":{number}", "PATH": "/usr/bin:/bin"},
+        )
+        return float(result.stdout.split()[-1]) if result.returncode == 0 else float("nan")
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+
+
+def run(quick: bool) -> dict[str, float]:
+    times = _frame_times(30 if quick else 200)
+    return {
+        "render_frame_ms_median": float(np.median(times)),
+        "render_frame_ms_p95": float(np.percentile(times, 95)),
+        "window_fps": _window_fps(30 if quick else 200),
+    }

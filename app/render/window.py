@@ -1,0 +1,127 @@
+"""The agent in a glfw window: vsync, resizing, fullscreen, Esc quits.
+
+The main loop is short: ask the injected clock for the time, pick the pose, draw, swap.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from app.agent.model import AgentModel
+from app.agent.pose import PoseTrack
+from app.errors import CommandError
+from app.render.camera import Camera
+from app.render.clock import Clock
+from app.render.renderer import Renderer
+
+
+@dataclass(frozen=True, slots=True)
+class WindowOptions:
+    size: tuple[int, int] = (1280, 720)
+    fullscreen: bool = False
+    vsync: bool = True
+    title: str = "laughlab"
+    linger: float = 0.5
+    """Seconds the last frame stays after the performance ends."""
+
+
+class Window:
+    """A glfw window with a moderngl context and the agent's renderer."""
+
+    def __init__(self, model: AgentModel, options: WindowOptions) -> None:
+        import glfw
+        import moderngl
+
+        if not glfw.init():
+            raise CommandError("cannot open a window: glfw found no display (is DISPLAY set?)")
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        monitor = glfw.get_primary_monitor() if options.fullscreen else None
+        width, height = options.size
+        if monitor is not None:
+            mode = glfw.get_video_mode(monitor)
+            width, height = mode.size.width, mode.size.height
+        self.handle = glfw.create_window(width, height, options.title, monitor, None)
+        if not self.handle:
+            glfw.terminate()
+            raise CommandError("cannot open a window: no OpenGL 3.3 context on this display")
+        glfw.make_context_current(self.handle)
+        glfw.swap_interval(1 if options.vsync else 0)
+        glfw.set_key_callback(self.handle, self._on_key)
+        self.ctx = moderngl.create_context()
+        self.renderer = Renderer(self.ctx, model)
+
+    def _on_key(self, window: Any, key: int, _scancode: int, action: int, _mods: int) -> None:
+        import glfw
+
+        if key == glfw.KEY_ESCAPE and action == glfw.PRESS:
+            glfw.set_window_should_close(window, True)
+
+    @property
+    def framebuffer_size(self) -> tuple[int, int]:
+        import glfw
+
+        width, height = glfw.get_framebuffer_size(self.handle)
+        return int(width), int(height)
+
+    def should_close(self) -> bool:
+        import glfw
+
+        return bool(glfw.window_should_close(self.handle))
+
+    def draw(self, track: PoseTrack, seconds: float, camera: Camera) -> None:
+        width, height = self.framebuffer_size
+        self.ctx.screen.use()
+        self.ctx.viewport = (0, 0, width, height)
+        self.renderer.draw(track.at(seconds), camera, aspect=width / max(height, 1))
+
+    def swap(self) -> None:
+        import glfw
+
+        glfw.swap_buffers(self.handle)
+        glfw.poll_events()
+
+    def screenshot(self) -> np.ndarray:
+        """The back buffer as RGB [shape=(H, W, 3)], top row first (call before ``swap``)."""
+        width, height = self.framebuffer_size
+        data = self.ctx.screen.read(components=3)
+        return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)[::-1]
+
+    def close(self) -> None:
+        import glfw
+
+        self.renderer.release()
+        glfw.destroy_window(self.handle)
+        glfw.terminate()
+
+
+def play(
+    window: Window,
+    track: PoseTrack,
+    clock: Clock,
+    camera: Camera,
+    *,
+    linger: float = 0.5,
+    on_frame: Callable[[int, float], None] | None = None,
+) -> int:
+    """Show ``track`` until it ends (plus ``linger`` s) or the window closes.
+
+    Returns the number of frames drawn.
+    """
+    drawn = 0
+    while not window.should_close():
+        seconds = clock.now()
+        if seconds > track.duration + linger:
+            break
+        window.draw(track, seconds, camera)
+        if on_frame is not None:
+            on_frame(drawn, seconds)
+        window.swap()
+        drawn += 1
+    return drawn
