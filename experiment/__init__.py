@@ -1,1 +1,30 @@
-"""Study configuration, counterbalancing, the session state machine, VAD, audio I/O, storage."""
+"""The riddle experiment: configuration, counterbalancing, the session, listening, storage.
+
+Modules (import what you need; nothing heavy is imported here)
+-------------------------------------------------------------
+config
+    ``load_config(path) -> StudyConfig``: a study's TOML file as frozen dataclasses.
+orders
+    ``ALTERNATING_ORDERS``, ``check_order``, ``order_number_for``, ``riddle_indices_for``,
+    ``balance``: counterbalancing and its report.
+plan
+    ``make_plan(config, participant, number) -> Plan`` of four ``Trial``; participant IDs.
+session
+    ``Session``: the pure state machine (events in, actions out, timestamped log).
+listener
+    ``Listener`` (live, frame by frame), ``listen_samples`` / ``listen_pcm`` (recordings).
+speech
+    ``synthesize_speech``, ``SpeechCache``, ``load_recording``: the agent's voice, with phonemes.
+audio_io
+    ``AudioInput``, ``AudioOutput``, ``open_microphone``, ``find_device``: sound devices.
+storage
+    ``StudyDatabase``, ``open_participant``, ``read_responses``: the study's SQLite file.
+simulate
+    ``simulate_study``, ``simulate_session``, ``tell_riddle``: scripted participants.
+response_model
+    ``ResponseModel``, ``Rater``: how scripted participants answer.
+loopback, null_sink
+    End-to-end latency through a private PulseAudio null sink.
+errors
+    ``ExperimentError``: the package's one error type for bad input.
+"""
