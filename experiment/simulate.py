@@ -24,7 +24,7 @@ from experiment.config import Riddle, StudyConfig
 from experiment.listener import SAMPLE_RATE, Listener, to_listener_pcm
 from experiment.plan import Plan
 from experiment.response_model import Rater, ResponseModel
-from experiment.speech import SpeechCache, speech_bounds
+from experiment.speech import SpeechCache, riddle_speech, speech_bounds
 from experiment.storage import StudyDatabase, open_participant
 
 READING_S = (1.5, 4.0)
@@ -126,10 +126,8 @@ class ScriptedParticipant:
                 return []
             return [s.Ok(self.clock.advance(rng.uniform(*READING_S)))]
         if isinstance(action, s.Say):
-            voice = self.config.voice
-            speech = self.cache.speak(
-                action.text, voice=voice.voice, rate=voice.rate, pitch=voice.pitch
-            )
+            riddle = self.config.riddle(action.riddle)
+            speech = riddle_speech(riddle, action.part, voice=self.config.voice, cache=self.cache)
             return [s.SpeechFinished(self.clock.advance(speech.duration_s))]
         if isinstance(action, s.Wait):
             return [s.TimerElapsed(self.clock.advance(action.seconds))]

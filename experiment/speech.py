@@ -17,9 +17,11 @@ import os
 import threading
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
+from experiment.config import Riddle, VoiceConfig
 from experiment.errors import ExperimentError
 
 _EVENT_PHONEME = 7
@@ -355,3 +357,15 @@ def speech_bounds(
     if len(loud) == 0:
         return 0.0, 0.0
     return float(loud[0] * hop / sample_rate), float((loud[-1] + 1) * hop / sample_rate)
+
+
+def riddle_speech(
+    riddle: Riddle, part: Literal["question", "answer"], *, voice: VoiceConfig, cache: SpeechCache
+) -> Speech:
+    """What the agent says for one part of a riddle: its recording if configured, else TTS."""
+    audio = riddle.question_audio if part == "question" else riddle.answer_audio
+    labels = riddle.question_labels if part == "question" else riddle.answer_labels
+    if audio is not None:
+        return load_recording(audio, labels)
+    text = riddle.question if part == "question" else riddle.answer
+    return cache.speak(text, voice=voice.voice, rate=voice.rate, pitch=voice.pitch)

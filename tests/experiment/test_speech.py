@@ -2,13 +2,21 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from experiment.config import load_config
 from experiment.errors import ExperimentError
-from experiment.speech import SpeechCache, load_recording, speech_bounds, synthesize_speech
+from experiment.speech import (
+    SpeechCache,
+    load_recording,
+    riddle_speech,
+    speech_bounds,
+    synthesize_speech,
+)
 from synthesis.audio import write_wav
 
 
@@ -98,3 +106,25 @@ def test_speech_bounds_find_the_loud_part() -> None:
     assert start == pytest.approx(0.5, abs=0.011)
     assert end == pytest.approx(1.0, abs=0.011)
     assert speech_bounds(np.zeros(100), rate) == (0.0, 0.0)
+
+
+def test_a_recorded_riddle_part_replaces_text_to_speech(
+    study_file: Callable[..., Path], tmp_path: Path, rng: np.random.Generator
+) -> None:
+    write_wav(tmp_path / "question.wav", 0.1 * rng.standard_normal(12000), 24000)
+    (tmp_path / "question.lab").write_text("0 5000000 k\n", encoding="utf-8")
+    card = 'card = ["Quel est le futur de « je bâille » ?", "Je dors !"]'
+    path = study_file(
+        replace={card: f'{card}\nquestion_audio = "question.wav"\nquestion_labels = "question.lab"'}
+    )
+    config = load_config(path)
+    riddle = config.riddle("bailler")
+    cache = SpeechCache(tmp_path / "cache")
+    recorded = riddle_speech(riddle, "question", voice=config.voice, cache=cache)
+    assert (recorded.sample_rate, recorded.duration_s) == (24000, 0.5)
+    assert [p.label for p in recorded.phonemes] == ["k"]
+    spoken = riddle_speech(riddle, "answer", voice=config.voice, cache=cache)
+    assert spoken.sample_rate == 22050
+    missing = study_file(replace={card: f'{card}\nanswer_audio = "absent.wav"'})
+    with pytest.raises(ExperimentError, match=r"riddle 'bailler': no such recording"):
+        load_config(missing)
