@@ -1,62 +1,72 @@
-"""``laughlab demo``: the main job on the embedded default.
+"""``laughlab demo``: the main job on the embedded default (what ``make demo`` runs).
 
-Builds (or reuses) the simulated corpus, prints its summary and synthesizes one laugh's sound.
+With a display, the agent tells a riddle and laughs, then listens to one and laughs at its end,
+in the desktop window. Without one (or with ``--headless``), every step runs into ``--out``: the
+simulated corpus, a model trained on it, the four conditions' reactions as a video with sound
+and a contact sheet, a scripted study of 16 participants through the real session code, and its
+analysis (Table 1 and the report). Everything is cached: a second run is quick.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import sys
+import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 
-from synthesis.resources import ASSETS
+from app.errors import CommandError
 
 DEFAULT_OUT = Path("out/demo")
-DEMO_LAUGH = ASSETS / "laughs" / "demo-laugh.json"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "demo",
         help="run the main job on the embedded default",
-        description="Simulates the default corpus (cached), summarises it, voices a laugh.",
+        description=__doc__.split("\n\n", 1)[1] if __doc__ else None,
     )
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (cached)")
+    parser.add_argument("--headless", action="store_true", help="no window, even with a display")
+    parser.add_argument(
+        "--participants", type=int, default=16, help="scripted participants (default 16)"
+    )
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
+    if not 1 <= args.participants <= 1000:
+        raise CommandError(f"--participants={args.participants} must be in 1..1000")
+    if not args.headless and os.environ.get("DISPLAY"):
+        window_demo = _window_demo()
+        if window_demo is not None:
+            return int(window_demo(args.out))
+    from app.demo.headless import run_headless
 
-    from app.commands.corpus import format_info
-    from synthesis.audio import write_wav
-    from synthesis.corpus import corpus_info, simulate_corpus
-    from synthesis.corpus.simulate import DEFAULT_EPISODES
-    from synthesis.io import read_request
-    from synthesis.voice import synthesize_laugh
-
-    out: Path = args.out
-    corpus = out / "corpus"
-    if (corpus / "manifest.json").is_file():
-        print(f"reusing the simulated corpus in {corpus}")
-    else:
-        partial = out / "corpus.partial"
-        if partial.exists():
-            import shutil
-
-            shutil.rmtree(partial)
-        started = time.perf_counter()
-        with tqdm(total=DEFAULT_EPISODES, unit="episode", desc="corpus", file=sys.stderr) as bar:
-            simulate_corpus(partial, progress=lambda done, total: bar.update(1))
-        partial.rename(corpus)
-        print(f"simulated the default corpus in {time.perf_counter() - started:.1f} s: {corpus}")
-    info = corpus_info(corpus)
-    print(format_info(info))
-    (out / "corpus-info.json").write_text(json.dumps(info, indent=1) + "\n", encoding="utf-8")
-    request = read_request(DEMO_LAUGH)
-    wav = out / "laugh.wav"
-    write_wav(wav, synthesize_laugh(request, sample_rate=44100, seed=0), 44100)
-    print(f"laugh sound ({request.duration:.2f} s, {len(request.phonemes)} phonemes): {wav}")
+    started = time.perf_counter()
+    outputs = run_headless(args.out, participants=args.participants)
+    elapsed = time.perf_counter() - started
+    print(f"laughlab demo finished in {elapsed:.0f} s; open:")
+    for label, path in (
+        ("report", outputs.report),
+        ("table 1", outputs.table1),
+        ("video", outputs.video),
+        ("images", outputs.sheet),
+        ("responses", outputs.responses),
+        ("study database", outputs.database),
+        ("model", outputs.model),
+        ("corpus", outputs.corpus),
+    ):
+        print(f"  {label:<15} {path}")
+    print()
+    print(outputs.table1.read_text(encoding="utf-8"))
     return 0
+
+
+def _window_demo() -> Callable[[Path], int] | None:
+    """The desktop demo's entry point, if the desktop program is installed."""
+    try:
+        from app.desktop.demo import run_window_demo
+    except ImportError:
+        return None
+    return run_window_demo
