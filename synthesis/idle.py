@@ -76,18 +76,20 @@ class IdleMotion:
         return self._blocks[block]
 
     def blink(self, times: np.ndarray) -> np.ndarray:
-        """Upper-eyelid closure in [0, 1] at ``times`` [shape=(T,)]."""
-        closure = np.zeros(times.shape)
+        """Upper-eyelid closure in [0, 1] at ``times`` [shape=(T,)].
+
+        Blinks are at least 0.8 s apart and last 0.25 s, so only the latest blink started
+        before t can be under way at t.
+        """
         blocks = np.unique(np.floor(times / BLOCK_S).astype(int))
         # A blink that starts at the end of the previous block can still be under way.
-        for block in {b for b in (*blocks.tolist(), *(blocks - 1).tolist()) if b >= 0}:
-            for start in self._blink_starts(block):
-                u = times - start
-                closing = (u >= 0) & (u < BLINK_CLOSE_S)
-                opening = (u >= BLINK_CLOSE_S) & (u < BLINK_CLOSE_S + BLINK_OPEN_S)
-                closure[closing] = np.maximum(closure[closing], u[closing] / BLINK_CLOSE_S)
-                back = 1.0 - (u[opening] - BLINK_CLOSE_S) / BLINK_OPEN_S
-                closure[opening] = np.maximum(closure[opening], back)
+        needed = sorted({b for b in (*blocks.tolist(), *(blocks - 1).tolist()) if b >= 0})
+        starts = np.concatenate([self._blink_starts(b) for b in needed] or [np.zeros(0)])
+        latest = np.searchsorted(starts, times, side="right") - 1
+        u = np.where(latest >= 0, times - starts[np.maximum(latest, 0)], np.inf)
+        closing = np.clip(u / BLINK_CLOSE_S, 0.0, 1.0)
+        opening = np.clip(1.0 - (u - BLINK_CLOSE_S) / BLINK_OPEN_S, 0.0, 1.0)
+        closure = np.where(u < BLINK_CLOSE_S, closing, opening)
         return np.sin(0.5 * np.pi * closure) ** 2
 
     def sample(self, times: np.ndarray) -> np.ndarray:

@@ -135,13 +135,16 @@ class Layout:
 
     Channels of the same name add up (a smile on a laugh, idle head motion on the laugh's),
     except eyelid closures (``close_*``), which take the maximum and stop at 1024 (shut).
+    Index arrays are prepared once, so combining a single live frame costs a few microseconds.
     """
 
     names: tuple[str, ...]
-    targets: tuple[np.ndarray, ...]
-    """Per layer, the output column of each of its channels."""
+    added: tuple[tuple[np.ndarray, np.ndarray], ...]
+    """Per layer, (its columns, their output columns) that add up."""
+    maxed: tuple[tuple[np.ndarray, np.ndarray], ...]
+    """Per layer, (its columns, their output columns) that take the maximum."""
     closures: np.ndarray
-    """Boolean mask of the output columns that are eyelid closures."""
+    """Output columns that are eyelid closures."""
 
     @classmethod
     def of(cls, layers: list[tuple[str, ...]]) -> Layout:
@@ -149,18 +152,26 @@ class Layout:
         for names in layers:
             for name in names:
                 order.setdefault(name, len(order))
-        targets = tuple(np.array([order[n] for n in names], dtype=np.intp) for names in layers)
-        closures = np.array([n.startswith("close_") for n in order], dtype=bool)
-        return cls(tuple(order), targets, closures)
+        added, maxed = [], []
+        for names in layers:
+            closing = np.array([n.startswith("close_") for n in names], dtype=bool)
+            source = np.arange(len(names))
+            target = np.array([order[n] for n in names], dtype=np.intp)
+            added.append((source[~closing], target[~closing]))
+            maxed.append((source[closing], target[closing]))
+        closures = np.array([i for n, i in order.items() if n.startswith("close_")], dtype=np.intp)
+        return cls(tuple(order), tuple(added), tuple(maxed), closures)
 
     def apply(self, layers: list[np.ndarray]) -> np.ndarray:
         """Combine layer values [each shape=(T, C_layer)] → [shape=(T, len(names))]."""
         out = np.zeros((layers[0].shape[0], len(self.names)))
-        for values, target in zip(layers, self.targets, strict=True):
-            closing = self.closures[target]
-            out[:, target[~closing]] += values[:, ~closing]
-            out[:, target[closing]] = np.maximum(out[:, target[closing]], values[:, closing])
-        out[:, self.closures] = np.minimum(out[:, self.closures], 1024.0)
+        for values, (source, target) in zip(layers, self.added, strict=True):
+            out[:, target] += values[:, source]
+        for values, (source, target) in zip(layers, self.maxed, strict=True):
+            if source.size:
+                out[:, target] = np.maximum(out[:, target], values[:, source])
+        if self.closures.size:
+            out[:, self.closures] = np.minimum(out[:, self.closures], 1024.0)
         return out
 
     def animation(self, fps: float, layers: list[np.ndarray]) -> Animation:

@@ -1,12 +1,14 @@
 """The live form of the realizer: frames emitted one by one as the laugh's time advances.
 
-:class:`LaughStream` does at its start only what needs the whole laugh — the prosody (the
-voice's contour if the request has none), the context θ for every frame (cheap), and the head
-and eyebrow segment choice (the exact minimum of eq. 4 needs the whole sequence: this is the
-stream's look-ahead) — and then computes each frame when it is asked for: the lip/jaw means of
-that frame, the body's PD step on that frame's head pitch, the Duchenne face and idle motion at
-that time. Every frame equals the same frame of :func:`synthesis.realize.realize` (tests check it
-to 1e-9), so a live agent and an exported file show the same laugh.
+:class:`LaughStream` does at its start only the prosody (the voice's contour if the request has
+none) and the context θ of every frame (cheap). Head and eyebrow segments are chosen while the
+laugh plays (:class:`~synthesis.headbrow.online.OnlineSelection`): a choice is committed once no
+later phoneme can change the exact minimum of eq. 4 — the stream's look-ahead — and head/brow
+frames are sampled as soon as their segments are final. Each frame is then computed when asked
+for: the lip/jaw means of that frame, the body's PD step on that frame's head pitch, the Duchenne
+face and idle motion at that time. Every frame equals the same frame of
+:func:`synthesis.realize.realize` (tests check it to 1e-9), so a live agent and an exported file
+show the same laugh.
 
 The lip/jaw MLPG smoother solves for the whole trajectory at once and is offline only.
 """
@@ -63,7 +65,8 @@ class LaughStream:
     ) -> None:
         from synthesis.body import BodyController
         from synthesis.faps import LIP_JAW_CHANNELS, body_channels
-        from synthesis.headbrow import synthesize_head_brow
+        from synthesis.headbrow.library import HEAD_BROW_CHANNELS
+        from synthesis.headbrow.online import OnlineSelection
         from synthesis.lipjaw.context import check_context, context_features
         from synthesis.lipjaw.smoothing import frame_classes
         from synthesis.phonemes import PHONEMES
@@ -84,14 +87,14 @@ class LaughStream:
         self._frames = frame_classes(
             self._request, self._times, class_of, boundary_seconds=lips.boundary_seconds
         )
-        self._head_brow, self.selection = synthesize_head_brow(
-            self._model.headbrow, self._request, fps=self.fps, method=selection
-        )
-        self._pitch = self._head_brow.names.index("head_pitch")
+        self.selection = OnlineSelection(self._model.headbrow, self._request, method=selection)
+        self._head_brow = np.empty((self.n_frames, len(HEAD_BROW_CHANNELS)))
+        self._head_brow_ready = 0
+        self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
         self._body = BodyController(fps=self.fps, gains=self._model.body, seed=seed)
         self._duchenne = duchenne_face(self._request, self._times)
         self._idle = IdleMotion(seed, amplitude=IDLE_AMPLITUDE) if idle else None
-        layers = [LIP_JAW_CHANNELS, self._head_brow.names, body_channels(), DUCHENNE_CHANNELS]
+        layers = [LIP_JAW_CHANNELS, HEAD_BROW_CHANNELS, body_channels(), DUCHENNE_CHANNELS]
         if self._idle is not None:
             layers.append(self._idle.channels)
         self._layout = Layout.of([tuple(names) for names in layers])
@@ -118,12 +121,38 @@ class LaughStream:
             self._frames.own[window], self._frames.neighbour[window], self._frames.weight[window]
         )
         lips = self._model.lipjaw.means(self._theta[window], frames)
-        head_brow = self._head_brow.values[window]
+        self._sample_head_brow(i)
+        head_brow = self._head_brow[window]
         body = self._body.step(head_brow[0, self._pitch])[None, :]
         layers = [lips, head_brow, body, self._duchenne[window]]
         if self._idle is not None:
             layers.append(self._idle.sample(self._times[window]))
-        return self._layout.apply(layers)[0]
+        frame = self._layout.apply(layers)[0]
+        self.selection.advance()
+        return frame
+
+    def _sample_head_brow(self, i: int) -> None:
+        """Make head/brow frames up to ``i`` ready, choosing segments only as far as needed.
+
+        A frame at t is final once every phoneme starting before t + smoothing_s / 2 has its
+        segment: later joins cannot reach it.
+        """
+        from synthesis.headbrow.synthesize import DEFAULT_SMOOTHING_S, sample_selection
+
+        selection, bounds = self.selection, self._request.boundaries
+        half = DEFAULT_SMOOTHING_S / 2.0
+        while self._head_brow_ready <= i:
+            decided = selection.n_decided
+            safe = np.inf if decided == len(bounds) - 1 else bounds[decided] - half
+            if self._times[i] >= safe:
+                selection.index(decided)
+                continue
+            stop = int(np.searchsorted(self._times, safe, side="left"))
+            frames = slice(self._head_brow_ready, stop)
+            self._head_brow[frames] = sample_selection(
+                self._model.headbrow, self._request, selection.indices(), self._times[frames]
+            )
+            self._head_brow_ready = stop
 
     def frames_until(self, t: float) -> np.ndarray:
         """All frames due by time ``t`` (s) not yet emitted [shape=(n, len(names))]."""

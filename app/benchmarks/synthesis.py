@@ -3,7 +3,8 @@
 - ``synth_realtime_factor``: seconds of full multimodal animation (25 fps, Viterbi, with idle
   and Duchenne layers) per second of compute, on 10 s laughs, BLAS limited to one thread;
 - ``synth_first_frame_ms``: from a laugh request to the first frame of the live stream;
-- ``stream_frame_us_p99``: 99th percentile of the per-frame cost of the live stream;
+- ``stream_frame_us_p99``: 99th percentile of the per-frame cost of the live stream (exact
+  online Viterbi); ``_greedy`` variants: the same with the paper's greedy segment choice;
 - ``voice_realtime_factor_16k`` / ``_44k``: seconds of laughter sound per second of compute.
 """
 
@@ -48,20 +49,23 @@ def run(quick: bool) -> dict[str, float]:
     model = default_model()
     laughs = ten_second_laughs(3 if quick else 10)
     realize(laughs[0], model)  # warm caches and imports
-    factors, first_frames, frame_costs = [], [], []
+    factors: list[float] = []
+    first_frames: dict[str, list[float]] = {"viterbi": [], "greedy": []}
+    frame_costs: dict[str, list[float]] = {"viterbi": [], "greedy": []}
     with threadpool_limits(limits=1):
         for laugh in laughs:
             started = time.perf_counter()
             animation = realize(laugh, model, fps=25.0, selection="viterbi")
             factors.append(animation.duration / (time.perf_counter() - started))
-            started = time.perf_counter()
-            stream = LaughStream(laugh, model, fps=25.0)
-            stream.next_frame()
-            first_frames.append((time.perf_counter() - started) * 1000.0)
-            while not stream.done:
-                tick = time.perf_counter()
+            for selection in ("viterbi", "greedy"):
+                started = time.perf_counter()
+                stream = LaughStream(laugh, model, fps=25.0, selection=selection)  # type: ignore[arg-type]
                 stream.next_frame()
-                frame_costs.append((time.perf_counter() - tick) * 1e6)
+                first_frames[selection].append((time.perf_counter() - started) * 1000.0)
+                while not stream.done:
+                    tick = time.perf_counter()
+                    stream.next_frame()
+                    frame_costs[selection].append((time.perf_counter() - tick) * 1e6)
     from synthesis.voice import measure_speed
 
     repeats = 2 if quick else 5
@@ -69,6 +73,8 @@ def run(quick: bool) -> dict[str, float]:
         "voice_realtime_factor_16k": measure_speed(sample_rate=16000, repeats=repeats),
         "voice_realtime_factor_44k": measure_speed(sample_rate=44100, repeats=repeats),
         "synth_realtime_factor": statistics.median(factors),
-        "synth_first_frame_ms": statistics.median(first_frames),
-        "stream_frame_us_p99": float(np.percentile(frame_costs, 99)),
+        "synth_first_frame_ms": statistics.median(first_frames["viterbi"]),
+        "stream_frame_us_p99": float(np.percentile(frame_costs["viterbi"], 99)),
+        "synth_first_frame_ms_greedy": statistics.median(first_frames["greedy"]),
+        "stream_frame_us_p99_greedy": float(np.percentile(frame_costs["greedy"], 99)),
     }

@@ -100,6 +100,29 @@ def render_selection(
     """
     rate, window = _checked_options(fps, smoothing_s)
     indices = np.asarray(selection.indices, dtype=np.int64)
+    times = np.arange(round(request.duration * rate)) / rate
+    values = sample_selection(
+        library, request, indices, times, smoothing_s=window, apply_intensity=apply_intensity
+    )
+    units = [channel_unit(c) for c in HEAD_BROW_CHANNELS]
+    return Track.from_names(rate, HEAD_BROW_CHANNELS, units, values)
+
+
+def sample_selection(
+    library: SegmentLibrary,
+    request: LaughRequest,
+    indices: np.ndarray,
+    times: np.ndarray,
+    *,
+    smoothing_s: float = DEFAULT_SMOOTHING_S,
+    apply_intensity: bool = True,
+) -> np.ndarray:
+    """Head/brow values at sorted ``times`` (s) for chosen segment ``indices`` [shape=(T, 11)].
+
+    A value at t depends only on the segments of the phonemes within ``smoothing_s / 2`` of
+    t, so a live stream can sample frames as soon as those segments are chosen.
+    """
+    _, window = _checked_options(1.0, smoothing_s)
     if indices.size != len(request.phonemes):
         raise SynthesisError(
             f"selection has {indices.size} segments for {len(request.phonemes)} phonemes"
@@ -109,7 +132,6 @@ def render_selection(
     gains, shifts = _intensity_transform(
         library, indices, request.intensity, enabled=apply_intensity
     )
-    times = np.arange(round(request.duration * rate)) / rate
     phoneme = _phoneme_of(request.boundaries, times)
     values = _stretched(library, indices, request.boundaries, times)
     values = values * gains[phoneme][:, None] + shifts[phoneme]
@@ -123,8 +145,7 @@ def render_selection(
             times=times,
             window=window,
         )
-    units = [channel_unit(c) for c in HEAD_BROW_CHANNELS]
-    return Track.from_names(rate, HEAD_BROW_CHANNELS, units, values)
+    return values
 
 
 def _checked_options(fps: float, smoothing_s: float) -> tuple[float, float]:

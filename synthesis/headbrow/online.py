@@ -1,0 +1,127 @@
+"""Segment choices made while a laugh plays, equal to the offline ones.
+
+:class:`OnlineSelection` decides the segment of phoneme k as late as a live stream allows and as
+early as exactness allows. For ``viterbi`` it runs the forward pass of the dynamic programme one
+phoneme at a time and commits a decision as soon as every surviving path agrees on it (the
+survivor paths of all candidates at the newest step share one ancestor): from then on no later
+phoneme can change it, so the committed choices are exactly those of the offline
+:func:`~synthesis.headbrow.select.select_segments`. The look-ahead this needs is the depth at
+which survivors merge — usually a few phonemes; at worst the whole laugh. For ``greedy`` each
+decision needs only the previous one, as in the paper's real-time system.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from synthesis.errors import SynthesisError
+from synthesis.headbrow.costs import check_gamma, duration_cost
+from synthesis.headbrow.library import SegmentLibrary
+from synthesis.headbrow.select import DEFAULT_GAMMA, _best_predecessors
+from synthesis.model import LaughRequest
+
+
+class OnlineSelection:
+    """Library segment indices of a request's phonemes, decided incrementally.
+
+    Parameters
+    ----------
+    library : SegmentLibrary
+    request : LaughRequest
+    gamma : float
+    method : {"viterbi", "greedy"}
+    """
+
+    def __init__(
+        self,
+        library: SegmentLibrary,
+        request: LaughRequest,
+        *,
+        gamma: float = DEFAULT_GAMMA,
+        method: str = "viterbi",
+    ) -> None:
+        if method not in ("viterbi", "greedy"):
+            raise SynthesisError(f"online selection method {method!r} must be viterbi or greedy")
+        self.method = method
+        self._gamma = check_gamma(gamma)
+        self._views = [library.view(label) for label in request.labels]
+        self._durations = np.array([p.duration for p in request.phonemes])
+        self._decided: list[int] = []
+        self._back: list[np.ndarray] = []
+        self._cost = self._gamma * duration_cost(self._views[0].durations, self._durations[0])
+        self.forward_steps = 0
+        """Forward steps of the dynamic programme run so far (the work done)."""
+
+    @property
+    def n_decided(self) -> int:
+        return len(self._decided)
+
+    def index(self, k: int) -> int:
+        """The library index of phoneme ``k``'s segment (decides up to k if needed)."""
+        if not 0 <= k < len(self._views):
+            raise SynthesisError(f"phoneme {k} is outside the request (0..{len(self._views) - 1})")
+        while len(self._decided) <= k:
+            self._decide_more()
+        return int(self._views[k].indices[self._decided[k]])
+
+    def indices(self, *, placeholder: int | None = None) -> np.ndarray:
+        """Decided indices, then ``placeholder`` (default: each class's first segment)."""
+        out = [int(v.indices[0]) if placeholder is None else placeholder for v in self._views]
+        for k, local in enumerate(self._decided):
+            out[k] = int(self._views[k].indices[local])
+        return np.array(out, dtype=np.int64)
+
+    def advance(self) -> None:
+        """Do one step of work ahead of need (a live stream calls this once per frame, so the
+        forward pass is spread over the laugh instead of run in bursts)."""
+        if self.method == "viterbi" and len(self._back) + 1 < len(self._views):
+            self._forward()
+            self._commit_merged()
+
+    def _decide_more(self) -> None:
+        if self.method == "greedy":
+            self._decided.append(self._greedy_next())
+            return
+        if len(self._back) + 1 == len(self._views):  # the forward pass is complete
+            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+            return
+        self._forward()
+        self._commit_merged()
+
+    def _greedy_next(self) -> int:
+        k = len(self._decided)
+        view = self._views[k]
+        local = self._gamma * duration_cost(view.durations, self._durations[k])
+        if k > 0:
+            previous = self._views[k - 1].last[self._decided[-1]]
+            difference = view.first - previous
+            local = local + (1.0 - self._gamma) * np.einsum("ij,ij->i", difference, difference)
+        return int(np.argmin(local))
+
+    def _forward(self) -> None:
+        k = len(self._back) + 1
+        best, through = _best_predecessors(
+            self._views[k - 1], self._views[k], self._cost, 1.0 - self._gamma
+        )
+        self._back.append(best)
+        self._cost = through + self._gamma * duration_cost(
+            self._views[k].durations, self._durations[k]
+        )
+        self.forward_steps += 1
+
+    def _commit_merged(self) -> None:
+        """Commit the steps where every survivor path of the newest step has merged."""
+        survivors = np.arange(self._cost.size)
+        step = len(self._back)
+        while step > len(self._decided) and survivors.size > 1:
+            survivors = np.unique(self._back[step - 1][survivors])
+            step -= 1
+        if survivors.size == 1 and step >= len(self._decided):
+            self._backtrack(int(survivors[0]), step)
+
+    def _backtrack(self, local: int, step: int) -> None:
+        """Commit ``local`` at ``step`` and its ancestors down to the first undecided step."""
+        path = [local]
+        for k in range(step, len(self._decided), -1):
+            path.append(int(self._back[k - 1][path[-1]]))
+        self._decided.extend(reversed(path))
