@@ -59,7 +59,7 @@ def run(quick: bool) -> dict[str, float]:
             factors.append(animation.duration / (time.perf_counter() - started))
             for selection in ("viterbi", "greedy"):
                 started = time.perf_counter()
-                stream = LaughStream(laugh, model, fps=25.0, selection=selection)  # type: ignore[arg-type]
+                stream = LaughStream(laugh, model, fps=25.0, selection=selection)
                 stream.next_frame()
                 first_frames[selection].append((time.perf_counter() - started) * 1000.0)
                 while not stream.done:
