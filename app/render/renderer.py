@@ -1,7 +1,9 @@
-"""The moderngl renderer of the agent: one vertex buffer, one draw call, deformation on the GPU.
+"""The moderngl renderer of the agent: FAP deformation on the CPU, skinning and light on the GPU.
 
-The rest mesh, skinning weights and FAP displacement basis are uploaded once. Each frame uploads
-only the joint matrices (24 × 16 floats) and the values of the FAPs that are non-zero.
+The mesh's static attributes (colours, skinning weights, shading parameters) are uploaded once.
+Each frame writes the joint matrices (24 × 16 floats) and, when the FAP values changed, the
+positions and normals of the face; the batches of :mod:`app.render.batches` are then drawn by
+the three passes of ``agent.glsl`` and the background fills what is left.
 """
 
 from __future__ import annotations
@@ -12,31 +14,38 @@ from typing import cast
 import moderngl
 import numpy as np
 
-from app.agent import landmarks
 from app.agent.model import AgentModel
 from app.agent.pose import Pose
 from app.agent.skeleton import MAX_JOINTS
+from app.render import batches
 from app.render.camera import Camera
+from app.render.deform import FaceDeformation
 from synthesis.resources import ASSETS
 
-MAX_ACTIVE = 64
-"""Most FAPs the shader applies in one frame (its uniform arrays' size)."""
-
-BASIS_WIDTH = 2048
-"""Texels per basis-texture row: vertex ``f`` sits at column ``f % 2048``."""
+BACKGROUND_ROWS = 24
+"""Bands of the background gradient."""
 
 
 def _uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
     return cast(moderngl.Uniform, program[name])
 
 
-def load_program(ctx: moderngl.Context, name: str) -> moderngl.Program:
+def _set(program: moderngl.Program, name: str, value: object) -> None:
+    """Set a uniform if the pass uses it (the compiler drops unused ones)."""
+    if name in program:
+        _uniform(program, name).value = value
+
+
+def load_program(
+    ctx: moderngl.Context, name: str, defines: tuple[str, ...] = ()
+) -> moderngl.Program:
     """Compile ``assets/shaders/<name>.glsl``, whose stages are split by ``#if defined``."""
     source = (ASSETS / "shaders" / f"{name}.glsl").read_text(encoding="utf-8")
     version, _, body = source.partition("\n")
+    extra = "".join(f"#define {define}\n" for define in defines)
 
     def stage(define: str) -> str:
-        return f"{version}\n#define {define}\n{body}"
+        return f"{version}\n#define {define}\n{extra}{body}"
 
     return ctx.program(
         vertex_shader=stage("VERTEX_SHADER"), fragment_shader=stage("FRAGMENT_SHADER")
@@ -72,116 +81,116 @@ class Renderer:
     ) -> None:
         self.ctx = ctx
         self.model = model
-        self.program = load_program(ctx, "agent")
+        mesh = model.mesh
+        inner = np.zeros(mesh.n_vertices, dtype=bool)
+        head = mesh.part("head")
+        inner[head] = mesh.aux[head, 0] > 0
+        self.layout = batches.layout(mesh, inner)
+        self.programs = {
+            name: load_program(ctx, "agent", (f"{name.upper()}_PASS",)) for name in batches.PASSES
+        }
         self.background = load_program(ctx, "background")
-        self._vao = self._upload_mesh()
-        self._basis = self._upload_basis()
+        self._deformation = FaceDeformation(model, self.layout.order)
+        self._vertices = np.hstack([mesh.positions, mesh.normals]).astype("f4")[self.layout.order]
+        self._matrices = np.zeros((MAX_JOINTS, 4, 4), dtype="f4")
+        self._dynamic = ctx.buffer(self._vertices.tobytes(), dynamic=True)
+        self._static, self._indices = self._upload_static()
+        self._vaos = {name: self._vertex_array(program) for name, program in self.programs.items()}
         self._empty_vao = ctx.vertex_array(self.background, [])
         self._set_constants(lighting or Lighting())
 
-    def _upload_mesh(self) -> moderngl.VertexArray:
+    def _upload_static(self) -> tuple[moderngl.Buffer, moderngl.Buffer]:
         mesh = self.model.mesh
-        face = np.full(mesh.n_vertices, -1, dtype=np.int32)
-        face[self.model.face_vertices] = np.arange(len(self.model.face_vertices))
         floats = np.hstack(
             [
-                mesh.positions,
-                mesh.normals,
                 mesh.colors,
-                mesh.aux,
+                batches.aux(mesh),
+                mesh.joints.astype(float),
                 mesh.weights,
-                mesh.materials[:, None],
+                batches.shading(mesh),
                 mesh.occlusion[:, None],
             ]
-        ).astype("f4")
-        ints = np.hstack([mesh.joints, face[:, None]]).astype("i4")
-        float_buffer = self.ctx.buffer(floats.tobytes())
-        int_buffer = self.ctx.buffer(ints.tobytes())
-        index_buffer = self.ctx.buffer(mesh.triangles.astype("i4").tobytes())
+        ).astype("f4")[self.layout.order]
+        return self.ctx.buffer(floats.tobytes()), self.ctx.buffer(self.layout.indices.tobytes())
+
+    def _vertex_array(self, program: moderngl.Program) -> moderngl.VertexArray:
         return self.ctx.vertex_array(
-            self.program,
+            program,
             [
+                (self._dynamic, "3f 3f", "in_position", "in_normal"),
                 (
-                    float_buffer,
-                    "3f 3f 3f 3f 4f 1f 1f",
-                    "in_position",
-                    "in_normal",
+                    self._static,
+                    "3f 3f 4f 4f 4f 1f",
                     "in_color",
                     "in_aux",
+                    "in_joints",
                     "in_weights",
-                    "in_material",
+                    "in_shading",
                     "in_occlusion",
                 ),
-                (int_buffer, "4i 1i", "in_joints", "in_face"),
             ],
-            index_buffer,
+            self._indices,
+            skip_errors=True,
         )
-
-    def _upload_basis(self) -> moderngl.Texture:
-        """Position and normal deltas of every FAP as RGB float texels."""
-        positions, normals = self.model.basis, self.model.normal_basis
-        count, n_face, _ = positions.shape
-        rows_per_fap = max(1, -(-n_face // BASIS_WIDTH))
-        padded = rows_per_fap * BASIS_WIDTH
-        texels = np.zeros((max(count, 1), 2, padded, 3), dtype="f4")
-        texels[:count, 0, :n_face] = positions
-        texels[:count, 1, :n_face] = normals
-        texture = self.ctx.texture(
-            (BASIS_WIDTH, max(count, 1) * 2 * rows_per_fap), 3, texels.tobytes(), dtype="f4"
-        )
-        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        _uniform(self.program, "basis_width").value = BASIS_WIDTH
-        _uniform(self.program, "basis_rows_per_fap").value = rows_per_fap
-        return texture
 
     def _set_constants(self, lighting: Lighting) -> None:
-        for name in (
-            "key_direction",
-            "fill_direction",
-            "rim_direction",
-        ):
-            direction = np.asarray(getattr(lighting, name), dtype=float)
-            _uniform(self.program, name).value = tuple(direction / np.linalg.norm(direction))
-        for name in ("key_color", "fill_color", "rim_color", "sky_color", "ground_color"):
-            _uniform(self.program, name).value = getattr(lighting, name)
         style = self.model.style
-        _uniform(self.program, "iris_color").value = style.iris
-        _uniform(self.program, "sclera_color").value = style.sclera
-        _uniform(self.program, "lip_color").value = style.lips
-        _uniform(self.program, "mouth_y").value = landmarks.MOUTH_Y
-        _uniform(self.program, "mouth_half_width").value = landmarks.MOUTH_HALF_WIDTH
+        constants: dict[str, object] = {
+            "iris_color": style.iris,
+            "sclera_color": style.sclera,
+            "lip_color": style.lips,
+            "lip_specular": batches.LIP_SPECULAR,
+        }
+        for name in ("key_direction", "fill_direction", "rim_direction"):
+            direction = np.asarray(getattr(lighting, name), dtype=float)
+            constants[name] = tuple(direction / np.linalg.norm(direction))
+        for name in ("key_color", "fill_color", "rim_color", "sky_color", "ground_color"):
+            constants[name] = getattr(lighting, name)
+        for program in self.programs.values():
+            for name, value in constants.items():
+                _set(program, name, value)
         _uniform(self.background, "top_color").value = style.background_top
         _uniform(self.background, "bottom_color").value = style.background_bottom
+        _uniform(self.background, "rows").value = BACKGROUND_ROWS
+
+    def _upload_pose(self, pose: Pose, camera: Camera, aspect: float) -> None:
+        if self._deformation.apply(pose.fap_values, self._vertices):
+            self._dynamic.write(self._vertices)
+        self._matrices[: len(pose.matrices)] = pose.matrices
+        joints = self._matrices.transpose(0, 2, 1).tobytes()
+        view_projection = camera.view_projection(aspect).T.astype("f4").tobytes()
+        for program in self.programs.values():
+            _uniform(program, "view_projection").write(view_projection)
+            _uniform(program, "joint_matrices").write(joints)
+            _set(program, "camera_position", camera.eye)
 
     def draw(self, pose: Pose, camera: Camera, *, aspect: float) -> None:
-        """Draw the background and the agent in ``pose`` into the bound framebuffer."""
+        """Draw the agent in ``pose`` and the background into the bound framebuffer."""
         ctx = self.ctx
+        self._upload_pose(pose, camera, aspect)
         ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        self._empty_vao.render(moderngl.TRIANGLES, vertices=3)
         ctx.enable(moderngl.DEPTH_TEST)
-        program = self.program
-        _uniform(program, "view_projection").write(
-            camera.view_projection(aspect).T.astype("f4").tobytes()
-        )
-        _uniform(program, "camera_position").value = camera.eye
-        matrices = np.zeros((MAX_JOINTS, 4, 4), dtype="f4")
-        matrices[: len(pose.matrices)] = pose.matrices
-        _uniform(program, "joint_matrices").write(
-            np.ascontiguousarray(matrices.transpose(0, 2, 1)).tobytes()
-        )
-        rows = np.flatnonzero(pose.fap_values)[:MAX_ACTIVE]
-        active_rows = np.zeros(MAX_ACTIVE, dtype="i4")
-        active_values = np.zeros(MAX_ACTIVE, dtype="f4")
-        active_rows[: len(rows)] = rows
-        active_values[: len(rows)] = pose.fap_values[rows]
-        _uniform(program, "active_count").value = len(rows)
-        _uniform(program, "active_rows").write(active_rows.tobytes())
-        _uniform(program, "active_values").write(active_values.tobytes())
-        self._basis.use(0)
-        _uniform(program, "basis").value = 0
-        self._vao.render(moderngl.TRIANGLES)
+        for batch in self.layout.batches:
+            if batch.cull:
+                ctx.enable(moderngl.CULL_FACE)
+            else:
+                ctx.disable(moderngl.CULL_FACE)
+            _set(self.programs[batch.pass_], "two_sided", not batch.cull)
+            self._vaos[batch.pass_].render(
+                moderngl.TRIANGLES, vertices=batch.count, first=batch.first
+            )
+        ctx.disable(moderngl.CULL_FACE)
+        self._empty_vao.render(moderngl.TRIANGLE_STRIP, vertices=2 * (BACKGROUND_ROWS + 1))
 
     def release(self) -> None:
-        for resource in (self._vao, self._empty_vao, self._basis, self.program, self.background):
+        resources: list[moderngl.VertexArray | moderngl.Buffer | moderngl.Program] = [
+            *self._vaos.values(),
+            self._empty_vao,
+            self._dynamic,
+            self._static,
+            self._indices,
+            *self.programs.values(),
+            self.background,
+        ]
+        for resource in resources:
             resource.release()
