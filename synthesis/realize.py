@@ -7,10 +7,11 @@ same t = 0 as the laugh's sound from :func:`synthesis.voice.synthesize_laugh`):
 2. head and eyebrows by concatenating corpus segments (Viterbi or the paper's greedy choice);
 3. torso and shoulders by PD control from the synthesized head pitch, with Perlin noise;
 
-then adds what the corpus cannot hold — the Duchenne display of laughter (cheek raise and eye
-squint, :func:`duchenne_face`), which grows with intensity and, above 0.6, closes the eyes and
-lowers the brows into a frown — and the idle motion (blinks, breathing) that keeps the agent
-alive. A request without prosody gets the voice's natural contour, so lips follow the sound.
+then adds what the corpus cannot hold — the Duchenne display of laughter (lip corners pulled,
+cheeks raised, eyes squinted: AU12 + AU6, :func:`duchenne_face`), which grows with intensity
+and, above 0.6, closes the eyes and lowers the brows into a frown — and the idle motion
+(blinks, breathing) that keeps the agent alive. A request without prosody gets the voice's
+natural contour, so lips follow the sound.
 """
 
 from __future__ import annotations
@@ -31,6 +32,14 @@ Selection = Literal["viterbi", "greedy"]
 Smoother = Literal["boundary", "mlpg"]
 
 DUCHENNE_CHANNELS = (
+    "raise_l_cornerlip",
+    "raise_r_cornerlip",
+    "raise_l_cornerlip_o",
+    "raise_r_cornerlip_o",
+    "stretch_l_cornerlip",
+    "stretch_r_cornerlip",
+    "stretch_l_cornerlip_o",
+    "stretch_r_cornerlip_o",
     "lift_l_cheek",
     "lift_r_cheek",
     "close_b_l_eyelid",
@@ -42,6 +51,9 @@ DUCHENNE_CHANNELS = (
     "raise_l_i_eyebrow",
     "raise_r_i_eyebrow",
 )
+CORNER_RAISE, CORNER_STRETCH = 140.0, 60.0
+"""Lip-corner pull (AU12) held through a laugh of intensity 1, on top of the lips' own motion:
+MNS- and MW-FAPU (the open jaw of a call pulls the corners down; the smile stays)."""
 CHEEK_LIFT = 220.0
 """Cheek raise (ENS-FAPU) of a laugh of intensity 1 at full activation (AU6)."""
 LOWER_LID_SQUINT = 330.0
@@ -115,6 +127,8 @@ def duchenne_face(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     strong = max(0.0, request.intensity - FROWN_FROM) / (1.0 - FROWN_FROM)
     a_strong = activation(request, times) * strong
     columns = [
+        *[CORNER_RAISE * a] * 4,
+        *[CORNER_STRETCH * a] * 4,
         CHEEK_LIFT * a,
         CHEEK_LIFT * a,
         LOWER_LID_SQUINT * a,
