@@ -70,9 +70,14 @@ class AudioOutput:
         Part of the device's name; empty for the default.
     sample_rate : int
         Rate of the stream; sounds must be given at this rate.
+    blocksize : int
+        Frames per callback; 0 lets PortAudio choose (it varies them to fit the latency).
+    latency : float
+        Output buffering in seconds. Less answers sooner but underruns when the machine is
+        busy; an underrun on the ALSA-to-PulseAudio path garbles the sound (heard as speech).
     echo_guard_s : float
-        How long after its last sample a sound still counts as playing: it is still on its way
-        through the output and back into the microphone.
+        How long after its last sample has left the output buffer a sound still counts as
+        playing: it is still on its way through the server and back into the microphone.
     """
 
     def __init__(
@@ -80,8 +85,9 @@ class AudioOutput:
         device: str = "",
         *,
         sample_rate: int = 48000,
-        blocksize: int = 256,
-        echo_guard_s: float = 0.35,
+        blocksize: int = 0,
+        latency: float = 0.1,
+        echo_guard_s: float = 0.4,
     ) -> None:
         sd = _sounddevice()
         self.sample_rate = sample_rate
@@ -99,7 +105,7 @@ class AudioOutput:
             device=find_device(device, "output"),
             channels=1,
             dtype="float32",
-            latency="low",
+            latency=latency,
             callback=self._callback,
         )
         self.stream.start()
@@ -131,7 +137,7 @@ class AudioOutput:
         """A sound is playing or just ended (the listener ignores the microphone meanwhile)."""
         if not self._finished.is_set():
             return True
-        return time.monotonic() < self._finished_at + self.echo_guard_s
+        return time.monotonic() < self._finished_at + self.stream.latency + self.echo_guard_s
 
     def wait(self, timeout: float | None = None) -> bool:
         """Block until the current sound has been played; False on timeout."""
@@ -177,6 +183,16 @@ class AudioInput:
             while len(pending) >= size:
                 yield pending[:size]
                 pending = pending[size:]
+
+    def drain(self) -> int:
+        """Drop the frames that arrived so far; returns how many."""
+        dropped = 0
+        while True:
+            try:
+                self._frames.get_nowait()
+            except queue.Empty:
+                return dropped
+            dropped += 1
 
     def close(self) -> None:
         self.stream.stop()

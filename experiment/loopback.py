@@ -33,12 +33,18 @@ class LoopbackResult:
         Where the reaction's first sample arrived (None if it never did).
     recording : np.ndarray [shape=(n,)]
         What the microphone heard, float at 16 kHz.
+    segments : tuple of (float, float)
+        The speech the live listener heard.
+    overflows : int
+        Microphone blocks the sound server reported as overflowed (audio lost).
     """
 
     trigger: Trigger | None
     answer_end_s: float
     reaction_start_s: float | None
     recording: np.ndarray
+    segments: tuple[tuple[float, float], ...] = ()
+    overflows: int = 0
 
     @property
     def trigger_latency_s(self) -> float | None:
@@ -53,7 +59,7 @@ class LoopbackResult:
 
 def run_loopback(
     telling: np.ndarray,
-    answer_end_s: float,
+    answer_s: tuple[float, float],
     reaction: np.ndarray,
     *,
     config: ListenerConfig,
@@ -66,7 +72,10 @@ def run_loopback(
     Parameters
     ----------
     telling : np.ndarray [shape=(n,)]
-        The told riddle at ``sample_rate``, its answer ending at ``answer_end_s``.
+        The told riddle at ``sample_rate``.
+    answer_s : (float, float)
+        Where its answer truly starts and ends in ``telling`` (s). The answer itself is located
+        in the recording, so a playback hiccup earlier in the riddle does not shift the figure.
     reaction : np.ndarray [shape=(m,)]
         The agent's reaction sound at ``sample_rate``; it should start with sound, not silence.
     tail_s : float
@@ -78,6 +87,7 @@ def run_loopback(
     listener = Listener(config)
     frames: list[bytes] = []
     try:
+        _prime(person, agent, microphone, sample_rate)
         person.play(telling)
         limit = len(telling) / sample_rate + config.timeout_s
         for frame in microphone.frames(timeout=2.0):
@@ -93,13 +103,37 @@ def run_loopback(
         for stream in (microphone, person, agent):
             stream.close()
     recording = np.frombuffer(b"".join(frames), dtype="<i2").astype(np.float64) / 32768.0
-    offset = _locate(recording, to_float16k(telling, sample_rate), after=0.0)
+    start_s, end_s = answer_s
+    answer = to_float16k(
+        telling[round(start_s * sample_rate) : round(end_s * sample_rate)], sample_rate
+    )
+    answer_end = _locate(recording, answer, after=0.0) + (end_s - start_s)
     start = None
     if listener.trigger is not None:
         start = _locate(
             recording, to_float16k(reaction, sample_rate), after=listener.trigger.time_s
         )
-    return LoopbackResult(listener.trigger, offset + answer_end_s, start, recording)
+    return LoopbackResult(
+        listener.trigger,
+        answer_end,
+        start,
+        recording,
+        listener.segments,
+        microphone.overflows,
+    )
+
+
+def _prime(person: AudioOutput, agent: AudioOutput, microphone: AudioInput, rate: int) -> None:
+    """Wake the sound server's streams with silence, then forget what the microphone heard.
+
+    The first few hundred milliseconds played on an idle sink are lost; a measurement must not
+    start inside them.
+    """
+    for stream in (person, agent):
+        stream.play(np.zeros(rate // 2))
+    for stream in (person, agent):
+        stream.wait(timeout=2.0)
+    microphone.drain()
 
 
 def to_float16k(samples: np.ndarray, sample_rate: float) -> np.ndarray:

@@ -118,11 +118,18 @@ def _through_sink(runs: int) -> float:
         samples = np.frombuffer(telling.pcm, dtype="<i2").astype(np.float64) / 32768.0
         at_48k = resample_poly(samples, 3, 1)
         result = run_loopback(
-            at_48k, telling.answer_end_s, laugh, config=config.listener, device="pulse"
+            at_48k,
+            (telling.answer_start_s, telling.answer_end_s),
+            laugh,
+            config=config.listener,
+            device="pulse",
         )
+        reason = result.trigger.reason if result.trigger else "none"
         print(
-            f"bench: through the null sink: trigger {result.trigger_latency_s:.3f} s,"
-            f" reaction {result.reaction_latency_s:.3f} s after the answer",
+            f"bench: through the null sink: trigger ({reason}) {result.trigger_latency_s:.3f} s,"
+            f" reaction {result.reaction_latency_s:.3f} s after the answer"
+            f" (answer end {result.answer_end_s:.2f} s, speech heard {result.segments},"
+            f" {result.overflows} overflows)",
             file=sys.stderr,
         )
         if result.reaction_latency_s is not None:

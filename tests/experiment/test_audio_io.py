@@ -31,7 +31,8 @@ def test_the_live_listener_triggers_and_the_reaction_comes_back(
     from experiment.loopback import run_loopback
 
     reaction = 0.3 * np.sin(2 * np.pi * 330 * np.arange(24000) / 48000)
-    result = run_loopback(at_48k(told), told.answer_end_s, reaction, config=french.listener)
+    answer = (told.answer_start_s, told.answer_end_s)
+    result = run_loopback(at_48k(told), answer, reaction, config=french.listener)
     assert result.trigger is not None
     assert result.trigger.reason == "answer_end"
     assert result.trigger_latency_s is not None
