@@ -9,9 +9,9 @@
 - ``reaction_latency_ms``: end to end through a private PulseAudio null sink. One output stream
   plays the told riddle into the sink; the sink's monitor is recorded as the microphone and fed
   live to the listener; on the trigger a second output stream, open all along, plays the
-  reaction laugh into the sink. Both are located in the one recording by cross-correlation, and
-  the figure is the reaction's first sample minus the answer's true end, both on the
-  microphone's clock. Median over runs; left out when PulseAudio cannot start here.
+  reaction laugh into the sink. The answer and the laugh are located in the one recording by
+  cross-correlation, and the figure is the laugh's first sample minus the answer's true end,
+  both on the microphone's clock. Median over runs; left out when PulseAudio cannot start here.
 """
 
 from __future__ import annotations
