@@ -8,6 +8,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from experiment.config import StudyConfig, load_config
 from experiment.design import ITEMS
@@ -114,3 +116,59 @@ def test_invalid_toml_and_missing_file(tmp_path: Path) -> None:
         load_config(broken)
     with pytest.raises(ExperimentError, match="no such study configuration"):
         load_config(tmp_path / "absent.toml")
+
+
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(st.text(max_size=200))
+def test_any_text_is_a_study_or_one_clear_error(tmp_path: Path, text: str) -> None:
+    path = tmp_path / "fuzz.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ExperimentError, match=r"fuzz\.toml: "):
+        load_config(path)
+
+
+TOML_VALUES = st.one_of(
+    st.integers(-(2**63), 2**63 - 1).map(str),
+    st.floats(allow_nan=True).map(repr),
+    st.booleans().map(lambda v: str(v).lower()),
+    st.text(alphabet="abc é1", max_size=5).map(lambda v: f'"{v}"'),
+    st.lists(st.integers(-5, 5), max_size=3).map(str),
+)
+
+
+@settings(
+    max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    st.sampled_from(
+        [
+            "vad_mode = 2",
+            "end_silence_s = 0.45",
+            "riddle_pause_s = 0.7",
+            "rate = 150",
+            "smile_s = 2.5",
+            "pitch = 55",
+        ]
+    ),
+    TOML_VALUES,
+)
+def test_any_value_is_accepted_or_named_in_one_error(
+    study_file: Callable[..., Path], line: str, value: str
+) -> None:
+    key = line.split(" = ", maxsplit=1)[0]
+    path = study_file(replace={line: f"{key} = {value}"})
+    message = load_error(path)
+    if message is not None:
+        assert message.startswith(str(path))
+        assert key in message or "TOML" in message
+
+
+def load_error(path: Path) -> str | None:
+    """The message of the error loading ``path`` raises, None if it loads."""
+    try:
+        load_config(path)
+    except ExperimentError as error:
+        return str(error)
+    return None
