@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
 from app.agent.mesh import Material, Part, grid_part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX, REST_POSITIONS, blend_weights
 from app.agent.style import Style
 
 SPINE_LEVELS = [(1.05, "vl2"), (1.2, "vt10"), (1.3, "vt6"), (1.39, "vt3")]
-NECK_LEVELS = [(1.45, "vt3"), (1.51, "vc4"), (1.575, "skullbase")]
-NECK_RADII = (0.054, 0.049)
+NECK_LEVELS = [(1.46, "vt3"), (1.515, "vc4"), (1.575, "skullbase")]
+NECK_RADII = (0.056, 0.051)
 
 
 def _neck_centre_z(y: np.ndarray) -> np.ndarray:
@@ -20,11 +21,12 @@ def _neck_centre_z(y: np.ndarray) -> np.ndarray:
 def build_neck(style: Style) -> Part:
     def surface(u: np.ndarray, y: np.ndarray) -> np.ndarray:
         rx, rz = NECK_RADII
-        taper = 1.0 - 0.08 * smoothstep(1.44, 1.55, y)
+        # narrower where it enters the head, so it stays inside the jaw's curve
+        taper = 1.0 - 0.05 * smoothstep(1.44, 1.53, y) - 0.12 * smoothstep(1.54, 1.585, y)
         return np.stack([rx * taper * np.sin(u), y, _neck_centre_z(y) + rz * taper * np.cos(u)], -1)
 
     part = grid_part(
-        surface, np.linspace(-np.pi, np.pi, 33)[:-1], np.linspace(1.60, 1.40, 12),
+        surface, np.linspace(-np.pi, np.pi, 29)[:-1], np.linspace(1.59, 1.46, 9),
         color=style.skin, material=Material.SKIN, joint=0, wrap=True,
     )  # fmt: skip
     part.joints, part.weights = blend_weights(part.positions[:, 1], NECK_LEVELS)
@@ -34,37 +36,37 @@ def build_neck(style: Style) -> Part:
     return part
 
 
-def _torso_section(u: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Torso surface: ``t`` from the waist (0) over the shoulders to the neckline (1)."""
-    chest = t < 0.8
-    s = np.clip(t / 0.8, 0.0, 1.0)
-    y_body = 1.08 + s * (1.458 - 1.08) - 0.03 * smoothstep(0.85, 1.0, s) * np.abs(np.sin(u)) ** 6
-    half_width = 0.145 + 0.03 * smoothstep(0.55, 0.95, s) + 0.012 * np.sin(np.pi * s)
-    depth = (
-        0.095
-        + 0.012 * np.sin(np.pi * np.clip(s * 1.2 - 0.1, 0, 1))
-        - 0.02 * smoothstep(0.85, 1.0, s)
-    )
-    k = np.clip((t - 0.8) / 0.2, 0.0, 1.0)
-    rx, rz = NECK_RADII
-    neck_width, neck_depth = rx + 0.013, rz + 0.013
-    y_top = 1.458 + 0.042 * k**0.7
-    width = np.where(chest, half_width, (1 - k**0.7) * half_width + k**0.7 * neck_width)
-    deep = np.where(chest, depth, (1 - k**0.7) * depth + k**0.7 * neck_depth)
-    y = np.where(chest, y_body, y_top)
-    power = np.where(chest, 0.75, 0.75 + 0.25 * k)
+# (height, half-width, half-depth, depth of the centre) from the waist to the neck's base: a
+# rounded chest, shoulders that slope from the neck and round over the deltoids into the arms
+_TORSO = (
+    (1.08, 0.145, 0.092, -0.028), (1.20, 0.150, 0.100, -0.022), (1.30, 0.160, 0.106, -0.016),
+    (1.36, 0.182, 0.100, -0.018), (1.405, 0.210, 0.084, -0.022), (1.432, 0.200, 0.072, -0.022),
+    (1.458, 0.182, 0.064, -0.021), (1.477, 0.142, 0.060, -0.02), (1.492, 0.092, 0.060, -0.02),
+    (1.503, 0.068, 0.063, -0.02),
+)  # fmt: skip
+_PROFILE = PchipInterpolator(np.array(_TORSO)[:, 0], np.array(_TORSO)[:, 1:])
+TORSO_TOP = _TORSO[-1][0]
+
+
+def _torso_section(u: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Torso surface at longitude ``u`` (0 = front) and height ``y``."""
+    width, depth, z_centre = np.moveaxis(_PROFILE(np.clip(y, 1.08, TORSO_TOP)), -1, 0)
+    # a soft rounded rectangle: fuller than an ellipse, without corners
+    power = 0.85
     sx = np.sign(np.sin(u)) * np.abs(np.sin(u)) ** power
     sz = np.sign(np.cos(u)) * np.abs(np.cos(u)) ** power
-    z_centre = np.where(chest, -0.03 + 0.01 * s, (1 - k) * -0.02 + k * _neck_centre_z(y))
     # the chest is fuller in front than the back
-    sz = np.where(sz > 0, sz * 1.08, sz * 0.92)
-    return np.stack([width * sx, y, z_centre + deep * sz], -1)
+    sz = np.where(sz > 0, sz * 1.06, sz * 0.94)
+    # near the neck the section becomes the neck's ellipse around its axis
+    neck = smoothstep(1.485, TORSO_TOP, y)
+    z_centre = (1 - neck) * z_centre + neck * _neck_centre_z(y)
+    return np.stack([width * sx, y, z_centre + depth * sz], -1)
 
 
 def build_torso(style: Style) -> Part:
-    t = np.concatenate([np.linspace(0.0, 0.8, 16)[:-1], np.linspace(0.8, 1.0, 7)])[::-1]
+    rows = np.concatenate([np.linspace(1.08, 1.35, 7)[:-1], np.linspace(1.35, TORSO_TOP, 14)])
     part = grid_part(
-        _torso_section, np.linspace(-np.pi, np.pi, 49)[:-1], t,
+        _torso_section, np.linspace(-np.pi, np.pi, 41)[:-1], rows[::-1],
         color=style.top, material=Material.CLOTH, joint=0, wrap=True,
     )  # fmt: skip
     _skin_torso(part)
@@ -94,9 +96,10 @@ def build_arm(side: str, style: Style) -> Part:
     top = REST_POSITIONS[JOINT_INDEX[f"{side}_shoulder"]]
 
     def surface(u: np.ndarray, t: np.ndarray) -> np.ndarray:
-        radius = 0.047 - 0.009 * t + 0.006 * np.sin(np.pi * np.clip(t * 1.6, 0, 1))
-        centre_x = top[0] + sign * (0.012 + 0.03 * t)
-        centre_y = top[1] + 0.01 - 0.32 * t
+        radius = 0.048 - 0.01 * t + 0.005 * np.sin(np.pi * np.clip(t * 1.6, 0, 1))
+        # the top of the arm rounds into the shoulder's deltoid
+        centre_x = top[0] + sign * (-0.017 + 0.045 * t)
+        centre_y = top[1] - 0.03 - 0.30 * t
         cap = np.sqrt(np.clip(1 - ((0.12 - t) / 0.12) ** 2, 0, 1))
         radius = np.where(t < 0.12, radius * np.maximum(cap, 0.05), radius)
         return np.stack(
@@ -104,12 +107,12 @@ def build_arm(side: str, style: Style) -> Part:
             -1,
         )
 
-    t = np.concatenate([np.linspace(0.0, 0.12, 6)[:-1], np.linspace(0.12, 1.0, 12)])
+    t = np.concatenate([np.linspace(0.0, 0.12, 5)[:-1], np.linspace(0.12, 1.0, 9)])
     part = grid_part(
-        surface, np.linspace(-np.pi, np.pi, 25)[:-1], t,
+        surface, np.linspace(-np.pi, np.pi, 21)[:-1], t,
         color=style.top, material=Material.CLOTH, joint=JOINT_INDEX[f"{side}_shoulder"], wrap=True,
     )  # fmt: skip
-    cap = smoothstep(0.15, 0.0, np.repeat(t, 24))
+    cap = smoothstep(0.15, 0.0, np.repeat(t, 20))
     part.joints[:, 1] = JOINT_INDEX[f"{side}_acromioclavicular"]
     part.weights[:, 0], part.weights[:, 1] = 1.0 - 0.5 * cap, 0.5 * cap
     return part
@@ -121,7 +124,7 @@ def build_collar(style: Style) -> Part:
 
     def surface(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         tube = 0.0055
-        y = 1.499 + tube * np.sin(v) * 0.9
+        y = TORSO_TOP - 0.003 + tube * np.sin(v) * 0.9
         grow = tube * (1 + np.cos(v))
         return np.stack(
             [
@@ -133,7 +136,7 @@ def build_collar(style: Style) -> Part:
         )
 
     part = grid_part(
-        surface, np.linspace(-np.pi, np.pi, 41)[:-1], np.linspace(np.pi, -np.pi / 2, 8),
+        surface, np.linspace(-np.pi, np.pi, 33)[:-1], np.linspace(np.pi, -np.pi / 2, 6),
         color=np.asarray(style.top) * 0.82, material=Material.CLOTH, joint=0, wrap=True,
     )  # fmt: skip
     part.joints, part.weights = blend_weights(part.positions[:, 1], NECK_LEVELS[:2])

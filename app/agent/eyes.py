@@ -17,9 +17,9 @@ from app.agent.mesh import Material, Part, grid_part, smoothstep
 from app.agent.skeleton import EYE_RADIUS, JOINT_INDEX, JOINTS
 from app.agent.style import Style
 
-UPPER_REST: Final[float] = np.radians(23.0)
+UPPER_REST: Final[float] = np.radians(27.0)
 """Elevation of the upper lid's edge above the eye centre at rest (rad)."""
-LOWER_REST: Final[float] = np.radians(-29.0)
+LOWER_REST: Final[float] = np.radians(-31.0)
 CLOSED: Final[float] = np.radians(-9.0)
 """Where the lids meet when the eye is closed (rad)."""
 CORNER: Final[float] = np.radians(78.0)
@@ -42,11 +42,12 @@ def build_eyeball(side: str, style: Style) -> Part:
         )
         return centre + radius[..., None] * direction
 
-    polar = np.concatenate([np.linspace(0.0, 0.62, 12)[:-1], np.linspace(0.62, np.pi, 9)])
-    around = np.linspace(0.0, 2 * np.pi, 25)[:-1]
+    # the iris is drawn per pixel from the direction, so the rings need not follow its edge
+    polar = np.concatenate([np.linspace(0.0, 0.62, 8)[:-1], np.linspace(0.62, np.pi, 7)])
+    around = np.linspace(0.0, 2 * np.pi, 21)[:-1]
     part = grid_part(
         surface, around, polar, color=style.sclera, material=Material.EYE,
-        joint=JOINT_INDEX[f"{side}_eye"], wrap=True, flip=True,
+        joint=JOINT_INDEX[f"{side}_eye"], wrap=True,
     )  # fmt: skip
     part.aux = part.positions - centre
     return part

@@ -1,5 +1,7 @@
 """Face deformation by MPEG-4 FAPs: each FAP moves its feature point, and the skin around it
-with a smooth region of influence, by one FAPU per unit.
+with a smooth region of influence, by one FAPU per unit (the smile's corner raise by
+:data:`SMILE_GAIN`). The FAPs of a smile also carry the skin around along (:data:`SECONDARIES`):
+the cheeks bunch up beside a deepening nasolabial fold.
 
 The result is a displacement basis: for every FAP that deforms the skin, a displacement per
 face vertex for a value of 1 (and the matching change of the vertex normal, linearised), so a
@@ -18,6 +20,7 @@ from app.agent import landmarks as lm
 from app.agent.mesh import smoothstep, vertex_normals
 
 Side = Literal["upper", "lower", "any", "brow", "cheek", "jaw"]
+Contour = Literal["inner", "outer", "both"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -30,11 +33,43 @@ class Region:
     spread: tuple[float, float]
     side: Side
     unit: str
+    contour: Contour = "both"
+    """Lip FAPs come in pairs: the inner one moves the lips' inner contour (the mouth line
+    and the inner lips), the ``_o`` one the outer contour (the vermilion border and the skin
+    around), blended across the red of the lips, so equal values move the lips by that much
+    once."""
+
+
+@dataclass(frozen=True, slots=True)
+class Secondary:
+    """Skin that a FAP carries along beyond its feature point: an elongated bump.
+
+    ``gain`` is its displacement as a fraction of the FAP's own; ``angle`` turns the bump's
+    long axis (spread ``along``) from +x (rad).
+    """
+
+    x: float
+    y: float
+    direction: tuple[float, float, float]
+    along: float
+    across: float
+    angle: float
+    gain: float
 
 
 def _mirror(region: Region) -> Region:
     dx, dy, dz = region.direction
-    return Region(-region.x, region.y, (-dx, dy, dz), region.spread, region.side, region.unit)
+    return Region(
+        -region.x, region.y, (-dx, dy, dz), region.spread, region.side, region.unit,
+        region.contour,
+    )  # fmt: skip
+
+
+def _mirror_secondary(bump: Secondary) -> Secondary:
+    dx, dy, dz = bump.direction
+    return Secondary(
+        -bump.x, bump.y, (-dx, dy, dz), bump.along, bump.across, np.pi - bump.angle, bump.gain
+    )
 
 
 def _regions() -> dict[str, Region]:
@@ -44,11 +79,12 @@ def _regions() -> dict[str, Region]:
         "stretch_l_cornerlip": Region(w, y0, (1.0, 0.0, -0.4), (0.017, 0.011), "any", "MW"),
         "lower_t_lip_lm": Region(w / 2, y0, (0.0, -1.0, 0.0), (0.009, 0.008), "upper", "MNS"),
         "raise_b_lip_lm": Region(w / 2, y0, (0.0, 1.0, 0.0), (0.009, 0.010), "lower", "MNS"),
-        "raise_l_cornerlip": Region(w, y0, (0.0, 1.0, 0.2), (0.015, 0.012), "any", "MNS"),
+        # a smile pulls the corners up along the cheek, and back around the teeth
+        "raise_l_cornerlip": Region(w, y0, (0.15, 1.0, -0.3), (0.016, 0.014), "any", "MNS"),
         "stretch_l_cornerlip_o": Region(w, y0, (1.0, 0.0, -0.4), (0.019, 0.014), "any", "MW"),
         "lower_t_lip_lm_o": Region(w / 2, top, (0.0, -1.0, 0.0), (0.01, 0.009), "upper", "MNS"),
         "raise_b_lip_lm_o": Region(w / 2, bottom, (0.0, 1.0, 0.0), (0.01, 0.01), "lower", "MNS"),
-        "raise_l_cornerlip_o": Region(w, y0, (0.0, 1.0, 0.2), (0.017, 0.014), "any", "MNS"),
+        "raise_l_cornerlip_o": Region(w, y0, (0.15, 1.0, -0.3), (0.018, 0.016), "any", "MNS"),
         "raise_l_i_eyebrow": Region(0.016, 1.689, (0.0, 1.0, 0.0), (0.012, 0.013), "brow", "ENS"),
         "raise_l_m_eyebrow": Region(0.033, 1.695, (0.0, 1.0, 0.0), (0.011, 0.013), "brow", "ENS"),
         "raise_l_o_eyebrow": Region(0.050, 1.690, (0.0, 1.0, 0.0), (0.011, 0.013), "brow", "ENS"),
@@ -73,14 +109,61 @@ def _regions() -> dict[str, Region]:
         "raise_nose": Region(0.0, 1.625, (0.0, 1.0, 0.0), (0.012, 0.012), "any", "ENS"),
         "bend_nose": Region(0.0, 1.628, (1.0, 0.0, 0.0), (0.010, 0.010), "any", "ENS"),
     }
+    for name, region in regions.items():
+        if name + "_o" in regions or name.endswith("_o"):
+            contour: Contour = "outer" if name.endswith("_o") else "inner"
+            regions[name] = Region(
+                region.x, region.y, region.direction, region.spread, region.side,
+                region.unit, contour,
+            )  # fmt: skip
     return regions
 
+
+def _secondaries() -> dict[str, tuple[Secondary, ...]]:
+    """What a smile carries along: the raised corners bunch the cheek up and forward beside
+    the nasolabial fold, which deepens into a crease from the nose's wing to past the corner;
+    the lifted cheek narrows the eye from below."""
+    fold = np.arctan2(1.586 - 1.617, 0.035 - 0.017)
+    smile = (
+        Secondary(0.0262, 1.6015, (0.0, 0.0, -1.0), 0.016, 0.0045, fold, 0.28),
+        Secondary(0.037, 1.607, (0.25, 0.5, 1.0), 0.014, 0.01, fold, 0.8),
+        # the skin beside and below the corners rises with them, curving the mouth's outline
+        Secondary(
+            lm.MOUTH_HALF_WIDTH + 0.006,
+            lm.MOUTH_Y - 0.006,
+            (0.1, 1.0, -0.1),
+            0.008,
+            0.008,
+            0.0,
+            0.45,
+        ),
+    )
+    cheek = (Secondary(0.034, 1.645, (0.0, 0.5, 1.0), 0.016, 0.008, 0.0, 0.25),)
+    left = {
+        "raise_l_cornerlip": smile,
+        "raise_l_cornerlip_o": smile,
+        "lift_l_cheek": cheek,
+    }
+    result = dict(left)
+    for name, bumps in left.items():
+        result[name.replace("_l_", "_r_")] = tuple(_mirror_secondary(b) for b in bumps)
+    return result
+
+
+SMILE_GAIN: Final[float] = 1.5
+"""Raising a lip corner moves it by this many FAPU per unit. The agent is stylised and small on
+the screen: at the corpus' values (a polite smile raises the corners by about 110 MNS, 2 mm)
+a smile would barely read, so the corners, and the cheek they carry along, move half as much
+again; every other FAP moves its feature point by exactly one FAPU per unit."""
 
 REGIONS: Final[dict[str, Region]] = _regions()
 """FAP channel name → its region, for every FAP that deforms the skin."""
 
 BASIS_FAPS: Final[tuple[str, ...]] = tuple(sorted(REGIONS))
 """Rows of the displacement basis, in this order."""
+
+SECONDARIES: Final[dict[str, tuple[Secondary, ...]]] = _secondaries()
+"""FAP channel name → the skin it carries along (for the FAPs of a smile)."""
 
 
 def _side_mask(side: Side, positions: np.ndarray, tags: dict[str, np.ndarray]) -> np.ndarray:
@@ -107,7 +190,21 @@ def region_weights(
     falloff = np.exp(-(((x - region.x) / sx) ** 2) - ((y - region.y) / sy) ** 2)
     # only the front of the face, not the back of the head behind the same (x, y)
     falloff *= smoothstep(0.02, 0.05, z)
+    if region.contour == "inner":
+        falloff *= 1.0 - tags["outer"]
+    elif region.contour == "outer":
+        falloff *= tags["outer"]
     return falloff * _side_mask(region.side, positions, tags)
+
+
+def secondary_weights(bump: Secondary, positions: np.ndarray) -> np.ndarray:
+    """Influence [shape=(N,)] of a secondary bump on rest ``positions`` [shape=(N, 3)]."""
+    x, y, z = positions.T
+    c, s = np.cos(bump.angle), np.sin(bump.angle)
+    along = (x - bump.x) * c + (y - bump.y) * s
+    across = -(x - bump.x) * s + (y - bump.y) * c
+    falloff = np.exp(-((along / bump.along) ** 2) - (across / bump.across) ** 2)
+    return falloff * smoothstep(0.02, 0.05, z)
 
 
 def displacement_basis(positions: np.ndarray, tags: dict[str, np.ndarray]) -> np.ndarray:
@@ -118,7 +215,8 @@ def displacement_basis(positions: np.ndarray, tags: dict[str, np.ndarray]) -> np
     positions : np.ndarray [shape=(N, 3)]
         Rest positions of the deformable vertices.
     tags : dict of str → np.ndarray [shape=(N,)]
-        ``"lower"`` (lower-lip side, 0..1) and ``"jaw"`` (jaw weight) of each vertex.
+        ``"lower"`` (lower-lip side, 0..1), ``"outer"`` (0 on the lips' inner contour, 1 from
+        the vermilion border out) and ``"jaw"`` (jaw weight) of each vertex.
 
     Returns
     -------
@@ -132,6 +230,14 @@ def displacement_basis(positions: np.ndarray, tags: dict[str, np.ndarray]) -> np
         direction /= np.linalg.norm(direction)
         weights = region_weights(region, positions, tags)
         basis[k] = weights[:, None] * direction * lm.FAPU_METRES[region.unit]
+        if "cornerlip" in name and name.startswith("raise"):
+            basis[k] *= SMILE_GAIN
+        for bump in SECONDARIES.get(name, ()):
+            carried = np.asarray(bump.direction, dtype=float)
+            carried /= np.linalg.norm(carried)
+            amount = bump.gain * secondary_weights(bump, positions)
+            amount *= SMILE_GAIN if "cornerlip" in name else 1.0
+            basis[k] += amount[:, None] * carried * lm.FAPU_METRES[region.unit]
     return basis
 
 

@@ -14,43 +14,60 @@ from app.agent.mesh import Material, Part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX
 from app.agent.style import Style
 
-BOTTOM_Y = 1.585
-"""Height of the bob's lower edge (m), about the jaw line."""
+BOTTOM_Y = 1.586
+"""Height of the bob's lower edge beside the face (m), about the jaw line; it rises towards the
+nape."""
+
+NAPE_RISE = 0.008
+"""How much higher the bob ends at the back than beside the face (m)."""
+
+FALL_Y = 1.665
+"""Below this height the hair no longer follows the skull in but falls, curling under at the
+ends."""
 
 
 def _face_gap(y: np.ndarray) -> np.ndarray:
-    """Half-angle (rad) of the face opening at height ``y``: none above the fringe."""
+    """Half-angle (rad) of the face opening at height ``y``: none above the fringe.
+
+    Beside the cheeks the hair is tucked back to the side of the head, so the whole face
+    shows and the hair frames it.
+    """
     hairline = 1.716
     temples = smoothstep(hairline + 0.012, hairline - 0.02, y)
     return (
         0.34
-        + 0.62 * temples
-        + 0.2 * smoothstep(1.70, 1.64, y)
+        + 0.74 * temples
+        + 0.3 * smoothstep(1.70, 1.645, y)
         - 0.34 * smoothstep(hairline - 0.004, hairline + 0.016, y)
     )
 
 
 def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Hair points at height ``y`` [shape=(R, 1)] and parameter ``u`` ∈ [0, 1] [shape=(1, C)]."""
+    """Hair points at nominal height ``y`` [shape=(R, 1)] and ``u`` ∈ [0, 1] [shape=(1, C)]."""
     gap = np.maximum(_face_gap(y), 0.0)
-    # asymmetric: the fringe sweeps from a parting on the agent's right across to its left
     theta = gap + u * (2 * np.pi - 2 * gap)
-    skull_y = np.maximum(y, 1.655) + 0 * theta
-    y = y + 0 * theta
-    volume = 0.0095 + 0.011 * smoothstep(1.75, 1.64, y) + 0.004 * smoothstep(1.79, 1.76, y)
-    fall = smoothstep(1.655, BOTTOM_Y, y)
-    volume = volume + 0.004 * fall
+    # the lower edge rises from the jaw beside the face to the nape
+    back = smoothstep(1.5, 2.9, np.abs(np.angle(np.exp(1j * theta))))
+    falling = smoothstep(FALL_Y, BOTTOM_Y, y)
+    y = y + NAPE_RISE * back * falling
+    skull_y = np.maximum(y, FALL_Y)
+    volume = 0.0085 + 0.011 * smoothstep(1.76, 1.66, y) + 0.004 * smoothstep(1.79, 1.765, y)
     point = lm.skull_point(theta, skull_y, inflate=0.0)
-    centre = np.stack(
-        [np.zeros_like(point[..., 0]), skull_y + 0 * theta, np.full_like(theta, lm.HEAD_Z0)], -1
-    )
+    centre = np.stack([np.zeros_like(point[..., 0]), skull_y, np.full_like(theta, lm.HEAD_Z0)], -1)
     radial = point - centre
     radial[..., 1] = radial[..., 1] * 0.35 + 1e-6
     radial /= np.linalg.norm(radial, axis=-1, keepdims=True)
     point = point + volume[..., None] * radial
-    point[..., 1] = y + 0 * theta
-    # the bob's ends curl slightly in towards the neck
-    point[..., 0] *= 1.0 - 0.05 * smoothstep(BOTTOM_Y + 0.02, BOTTOM_Y, y)
+    point[..., 1] = y
+    # below the widest part the bob rounds in, and its ends curl under towards the neck
+    bottom = BOTTOM_Y + NAPE_RISE * back
+    tuck = (
+        0.08 * smoothstep(FALL_Y, bottom, y) ** 1.6
+        + 0.16 * smoothstep(bottom + 0.04, bottom, y) ** 2.5
+    )
+    offset = point - np.stack([np.zeros_like(theta), y, np.full_like(theta, lm.HEAD_Z0)], -1)
+    offset[..., 1] = 0.0
+    point = point - tuck[..., None] * offset
     edge = np.minimum(u, 1 - u) * (2 * np.pi - 2 * gap)
     # thin out towards the face edge so the hair meets the skin like a hairline
     thin = smoothstep(0.0, 0.25, edge)
@@ -60,18 +77,17 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
 
 def build_hair(style: Style) -> Part:
     """The hair shell, skinned to the skull."""
-    top = np.linspace(0.5 * np.pi, 0.0, 10)[:-1]
-    crown_rows = lm.HEAD_TOP_Y - 0.002 - (lm.HEAD_TOP_Y - 1.74) * (1 - np.sin(top))
+    top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
     crown_rows = 1.74 + (lm.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
-    rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 34)])
-    u = np.linspace(0.0, 1.0, 73)
+    rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 26)])
+    u = np.linspace(0.0, 1.0, 57)
     grid = _ring(rows[:, None], u[None, :])
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(len(rows), len(u))
     rng = np.random.default_rng(7)
-    strands = 1.0 + 0.12 * np.sin(u * 173.0)[None, :] * np.ones((len(rows), 1))
-    strands += 0.06 * rng.standard_normal((1, len(u)))
-    shade = strands * (1 - 0.25 * smoothstep(1.65, BOTTOM_Y, rows))[:, None]
+    strands = 1.0 + 0.1 * np.sin(u * 151.0)[None, :] * np.ones((len(rows), 1))
+    strands += 0.05 * rng.standard_normal((1, len(u)))
+    shade = strands * (1 - 0.22 * smoothstep(1.65, BOTTOM_Y, rows))[:, None]
     colors = np.asarray(style.hair) * shade.reshape(-1, 1)
     n = len(positions)
     joints = np.zeros((n, 4), dtype=np.int32)

@@ -31,9 +31,10 @@ def head_rows() -> np.ndarray:
     y = np.linspace(lm.HEAD_BOTTOM_Y, lm.HEAD_TOP_Y, 2000)
     slope = np.gradient(lm.front_depth(y), y)
     arc = np.sqrt(1.0 + slope**2)
-    spacing = np.full_like(y, 0.0042)
-    spacing = np.where((y > 1.555) & (y < 1.70), 0.0029, spacing)
-    spacing = np.where((y > 1.578) & (y < 1.612), 0.0017, spacing)
+    # the hair covers the skull above the forehead: fine rows only where the face is
+    spacing = np.full_like(y, 0.0062)
+    spacing = np.where((y > 1.555) & (y < 1.71), 0.0036, spacing)
+    spacing = np.where((y > 1.578) & (y < 1.612), 0.0023, spacing)
     spacing = np.convolve(spacing, np.ones(60) / 60, mode="same")
     spacing[:30], spacing[-30:] = spacing[30], spacing[-31]
     rows = _sample(spacing / arc, y)[::-1]
@@ -44,7 +45,8 @@ def head_rows() -> np.ndarray:
 def head_columns() -> np.ndarray:
     """Longitudes of the grid columns in [-π, π), 0 at the front, denser across the face."""
     theta = np.linspace(-np.pi, np.pi, 4000)
-    spacing = 0.032 + 0.11 * smoothstep(0.5, 1.6, np.abs(theta))
+    # the back of the head lies under the hair
+    spacing = 0.041 + 0.2 * smoothstep(0.55, 1.7, np.abs(theta))
     columns = _sample(spacing, theta)[:-1]
     return columns - columns[np.argmin(np.abs(columns))]
 
@@ -57,7 +59,8 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     part : Part
     tags : dict
         ``"lower"`` [shape=(N,)] 1 for vertices that move with the lower lip and jaw, 0 for those
-        of the upper lip, fractional in between; ``"inner_lip"`` 1 on the inner lip surfaces.
+        of the upper lip, fractional in between; ``"outer"`` 0 on the lips' inner contour, 1
+        from the vermilion border out; ``"inner_lip"`` 1 on the inner lip surfaces.
     """
     rows, columns = head_rows(), head_columns()
     theta, y = np.meshgrid(columns, rows)
@@ -76,13 +79,34 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     )
     lower = np.concatenate([[upper[0]], duplicate, [upper[-1]]])
     positions, triangles, inner = _add_inner_lips(positions, triangles, upper, lower)
+    triangles = triangles[~_under_hair(positions, triangles)]
     part = _skin_part(style, positions, triangles, inner)
     lower_tag = _lower_tag(positions, len(grid.reshape(-1, 3)), duplicate, inner)
     part.joints[:, 0] = JOINT_INDEX["skullbase"]
     part.joints[:, 1] = JOINT_INDEX["jaw"]
     part.weights[:, 0] = 1.0 - _jaw_weight(positions, lower_tag)
     part.weights[:, 1] = 1.0 - part.weights[:, 0]
-    return part, {"lower": lower_tag, "inner_lip": (inner != 0).astype(float)}
+    tags = {"lower": lower_tag, "outer": _outer_tag(positions, inner)}
+    return part, tags | {"inner_lip": (inner != 0).astype(float)}
+
+
+def _outer_tag(positions: np.ndarray, inner: np.ndarray) -> np.ndarray:
+    """0 on the lips' inner contour (the mouth line, the inner lips), 1 from the vermilion
+    border outwards, smooth across the red of the lips."""
+    x, y = positions[:, 0], positions[:, 1]
+    above = y - lm.MOUTH_Y
+    border = np.where(above >= 0, lm.upper_lip_border(x), lm.lower_lip_border(x))
+    tag = smoothstep(0.1, 0.9, np.abs(above) / np.maximum(border, 0.0015))
+    tag[inner != 0] = 0.0
+    return tag
+
+
+def _under_hair(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Triangles [shape=(M,)] that the hair always hides (it moves with the skull): the crown,
+    and the back of the head above the nape."""
+    x, y, z = positions[triangles].mean(axis=1).T
+    behind = np.abs(np.arctan2(x, z - lm.HEAD_Z0)) > 1.9
+    return (y > 1.748) | (behind & (y > 1.62))
 
 
 def _split_mouth(

@@ -68,7 +68,7 @@ def _parts(style: Style) -> tuple[list[tuple[str, Part]], dict[str, np.ndarray]]
             (f"{side}_lashes", eyes.build_lashes(side, style)),
         ]
     jaw = np.where(skin.joints[:, 1] == JOINT_INDEX["jaw"], skin.weights[:, 1], 0.0)
-    return parts, {"lower": tags["lower"], "jaw": jaw}
+    return parts, {"lower": tags["lower"], "outer": tags["outer"], "jaw": jaw}
 
 
 def build_agent(style: Style | None = None) -> AgentModel:

@@ -23,7 +23,8 @@ def _follow_jaw(part: Part, weight: np.ndarray) -> Part:
 
 def build_cavity(style: Style) -> Part:
     """A dark shell lining the mouth; its lower half follows the jaw."""
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.046), (0.024, 0.017, 0.026))
+    # wider than the mouth at rest, so stretched corners still look into the mouth
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.04), (0.029, 0.017, 0.03))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 21)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 12),
         color=style.mouth, material=Material.MOUTH, joint=0, wrap=True,
@@ -44,10 +45,10 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
     """One dental arch: crowns rising from pink gums, seen through the lips when they part."""
     half_angle, radius = 1.05, (0.0235 if upper else 0.0205)
     front = lm.skin_z(np.array(0.0), np.array(lm.MOUTH_Y)) - (0.0115 if upper else 0.0132)
-    angle = np.linspace(-half_angle, half_angle, 61)
+    angle = np.linspace(-half_angle, half_angle, 45)
     arc = angle * radius
     sign = 1.0 if upper else -1.0
-    edge_y = lm.MOUTH_Y + (-0.0012 if upper else -0.0035)
+    edge_y = lm.MOUTH_Y + (-0.0012 if upper else -0.0048)
     gum_y = edge_y + sign * 0.0105
     # cross-section: (height fraction from the edge to the gum, depth behind the front face)
     profile = ((1.15, 0.0035), (1.0, 0.0), (0.7, -0.0004), (0.25, 0.0), (0.0, 0.0009),
@@ -69,7 +70,9 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
         :, None
     ] * np.asarray(style.gums)
     back = np.tile(np.abs(angle), len(profile))
+    # the lips shade the teeth from every light, and the back teeth lie in the mouth's shadow
     occlusion = 1.0 - 0.65 * smoothstep(0.3, 1.0, back)
+    colors *= (0.8 - 0.45 * smoothstep(0.25, 0.9, back))[:, None]
     n = len(positions)
     part = Part(
         positions, triangles, colors, Material.TEETH,
@@ -79,7 +82,8 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
 
 
 def build_tongue(style: Style) -> Part:
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0105, 0.05), (0.0165, 0.0065, 0.021))
+    # low behind the lower teeth, so their edge shows when the jaw drops
+    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0135, 0.048), (0.0165, 0.0062, 0.02))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 17)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 9),
         color=style.tongue, material=Material.MOUTH, joint=0, wrap=True,

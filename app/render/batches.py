@@ -25,7 +25,8 @@ PART_PASS: Final[dict[str, Pass]] = {"head": "skin", "l_eye": "eye", "r_eye": "e
 """Pass of a part (default ``plain``)."""
 
 CULLED_PARTS: Final[frozenset[str]] = frozenset(
-    {"head", "neck", "torso", "collar", "l_arm", "r_arm", "cavity", "tongue"}
+    {"head", "neck", "torso", "collar", "l_arm", "r_arm", "cavity", "tongue", "lower_teeth"}
+    | {"l_eye", "r_eye"}
     | {f"{side}_{lid}_lid" for side in "lr" for lid in ("upper", "lower")}
 )
 """Parts that are closed and wound outwards (checked by rendering them with and without
@@ -87,8 +88,10 @@ def lip_borders(aux: np.ndarray) -> np.ndarray:
     upper = np.where(x <= lm.MOUTH_HALF_WIDTH + 0.001, lm.upper_lip_border(x), -0.001)
     lower = np.where(x <= lm.MOUTH_HALF_WIDTH, lm.lower_lip_border(x), -0.001)
     result = np.stack([y - lm.MOUTH_Y, upper, lower], axis=-1)
-    result[flag > 0, 1:] = 1.0
-    result[flag < 0, 1:] = -1.0
+    # small values: with MSAA a pixel's centre may lie outside its triangle, and a steep
+    # extrapolated border would speckle the cheeks with red
+    result[flag > 0, 1:] = 0.02
+    result[flag < 0, 1:] = -0.002
     return result
 
 

@@ -61,10 +61,14 @@ class Camera:
         return self.projection(aspect) @ self.view()
 
 
-def preset(view: View = "front", *, distance: float = 1.25) -> Camera:
+def preset(view: View = "front", *, distance: float = 1.2) -> Camera:
     """The head-and-shoulders framing from ``view``: ``front``, ``side`` (the agent's left) or
-    ``three-quarter``."""
-    target = (0.0, 1.555, 0.02)
+    ``three-quarter``.
+
+    The face sits a little above the middle of the picture with the shoulders below it, the
+    framing of a video call.
+    """
+    target = (0.0, 1.61, 0.02)
     angle = {"front": 0.0, "side": math.pi / 2, "three-quarter": math.pi / 5}[view]
     eye = (
         target[0] + distance * math.sin(angle),

@@ -9,42 +9,53 @@ import sys
 from pathlib import Path
 from typing import Final
 
+
+def _both_sides(values: dict[str, float]) -> dict[str, float]:
+    """Names with ``{side}`` and ``{contour}`` → values for the l/r sides and for the inner
+    and outer lip contours (the synthesizer drives both)."""
+    result = {}
+    for pattern, value in values.items():
+        for side in "lr":
+            for contour in ("", "_o") if "{contour}" in pattern else ("",):
+                result[pattern.format(side=side, contour=contour)] = value
+    return result
+
+
 EXPRESSIONS: Final[dict[str, dict[str, float]]] = {
     "neutral": {},
-    "polite-smile": {
-        "raise_l_cornerlip": 120.0,
-        "raise_r_cornerlip": 120.0,
-        "stretch_l_cornerlip": 60.0,
-        "stretch_r_cornerlip": 60.0,
-    },
-    "amused-smile": {
-        "raise_l_cornerlip": 150.0,
-        "raise_r_cornerlip": 150.0,
-        "stretch_l_cornerlip": 90.0,
-        "stretch_r_cornerlip": 90.0,
-        "lift_l_cheek": 150.0,
-        "lift_r_cheek": 150.0,
-        "close_b_l_eyelid": 250.0,
-        "close_b_r_eyelid": 250.0,
-        "open_jaw": 80.0,
-    },
-    "laugh-apex": {
-        "open_jaw": 500.0,
-        "raise_l_cornerlip": 170.0,
-        "raise_r_cornerlip": 170.0,
-        "stretch_l_cornerlip": 120.0,
-        "stretch_r_cornerlip": 120.0,
-        "lift_l_cheek": 200.0,
-        "lift_r_cheek": 200.0,
-        "close_b_l_eyelid": 300.0,
-        "close_b_r_eyelid": 300.0,
-        "close_t_l_eyelid": 300.0,
-        "close_t_r_eyelid": 300.0,
-        "raise_l_i_eyebrow": -40.0,
-        "raise_r_i_eyebrow": -40.0,
+    "polite-smile": _both_sides(
+        {
+            "raise_{side}_cornerlip{contour}": 110.0,
+            "stretch_{side}_cornerlip{contour}": 60.0,
+        }
+    ),
+    "amused-smile": _both_sides(
+        {
+            "raise_{side}_cornerlip{contour}": 210.0,
+            "stretch_{side}_cornerlip{contour}": 110.0,
+            "lift_{side}_cheek": 160.0,
+            "close_b_{side}_eyelid": 260.0,
+        }
+    )
+    | {"open_jaw": 70.0},
+    "laugh-apex": _both_sides(
+        {
+            "raise_{side}_cornerlip{contour}": 190.0,
+            "stretch_{side}_cornerlip{contour}": 130.0,
+            "lift_{side}_cheek": 170.0,
+            "close_b_{side}_eyelid": 260.0,
+            "close_t_{side}_eyelid": 280.0,
+            "raise_{side}_i_eyebrow": -30.0,
+        }
+    )
+    | {
+        "open_jaw": 520.0,
+        "raise_b_midlip": -200.0,
+        "raise_b_midlip_o": -200.0,
         "head_pitch": -0.15,
-        "vt6.pitch": -0.04,
-        "vt10.pitch": -0.03,
+        "vt6.pitch": -0.02,
+        "vt10.pitch": -0.01,
+        "vc4.pitch": 0.03,
     },
 }
 """FAP values (FAPU) and rotations (rad) of each reference expression."""

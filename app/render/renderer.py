@@ -153,23 +153,49 @@ class Renderer:
         _uniform(self.background, "bottom_color").value = style.background_bottom
         _uniform(self.background, "rows").value = BACKGROUND_ROWS
 
-    def _upload_pose(self, pose: Pose, camera: Camera, aspect: float) -> None:
+    def _upload_pose(self, pose: Pose, camera: Camera, aspect: float, flip_y: bool) -> None:
         if self._deformation.apply(pose.fap_values, self._vertices):
             self._dynamic.write(self._vertices)
         self._matrices[: len(pose.matrices)] = pose.matrices
         joints = self._matrices.transpose(0, 2, 1).tobytes()
-        view_projection = camera.view_projection(aspect).T.astype("f4").tobytes()
+        view_projection = camera.view_projection(aspect)
+        if flip_y:
+            view_projection = np.diag([1.0, -1.0, 1.0, 1.0]) @ view_projection
+        view_projection_bytes = view_projection.T.astype("f4").tobytes()
         for program in self.programs.values():
-            _uniform(program, "view_projection").write(view_projection)
+            _uniform(program, "view_projection").write(view_projection_bytes)
             _uniform(program, "joint_matrices").write(joints)
             _set(program, "camera_position", camera.eye)
 
-    def draw(self, pose: Pose, camera: Camera, *, aspect: float) -> None:
-        """Draw the agent in ``pose`` and the background into the bound framebuffer."""
+    def draw(
+        self,
+        pose: Pose,
+        camera: Camera,
+        *,
+        aspect: float,
+        flip_y: bool = False,
+        backdrop: bool = True,
+    ) -> None:
+        """Draw the agent in ``pose`` and the background into the bound framebuffer.
+
+        Parameters
+        ----------
+        pose : Pose
+        camera : Camera
+        aspect : float
+            Width / height of the viewport.
+        flip_y : bool
+            Draw upside down, so that reading the framebuffer back gives the top row first.
+        backdrop : bool
+            Clear and draw the background; ``False`` when the framebuffer already holds them
+            (see :meth:`draw_background`), which saves llvmpipe a pass over every pixel.
+        """
         ctx = self.ctx
-        self._upload_pose(pose, camera, aspect)
-        ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        self._upload_pose(pose, camera, aspect, flip_y)
+        if backdrop:
+            ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
+        ctx.front_face = "cw" if flip_y else "ccw"
         for batch in self.layout.batches:
             if batch.cull:
                 ctx.enable(moderngl.CULL_FACE)
@@ -180,6 +206,14 @@ class Renderer:
                 moderngl.TRIANGLES, vertices=batch.count, first=batch.first
             )
         ctx.disable(moderngl.CULL_FACE)
+        ctx.front_face = "ccw"
+        if backdrop:
+            self.draw_background(flip_y=flip_y)
+
+    def draw_background(self, *, flip_y: bool = False) -> None:
+        """Draw the background where the depth buffer is still clear (all of a cleared one)."""
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        _uniform(self.background, "flip").value = -1.0 if flip_y else 1.0
         self._empty_vao.render(moderngl.TRIANGLE_STRIP, vertices=2 * (BACKGROUND_ROWS + 1))
 
     def release(self) -> None:

@@ -1,6 +1,7 @@
 #version 330
 // The agent: linear-blend skinning of the (already FAP-deformed) mesh, soft three-point
-// lighting, output gamma-encoded (sRGB).
+// lighting, output gamma-encoded (sRGB; per vertex except in the eyes: the gradients between
+// vertices are gentle enough that interpolating encoded colours shows no difference).
 //
 // The renderer compiles this program once per pass, with one of SKIN_PASS (the head's skin
 // and lips), EYE_PASS (the eyeballs) or PLAIN_PASS (everything else) defined. llvmpipe runs
@@ -31,6 +32,12 @@ float specular(vec3 n, vec3 l, vec3 v, float shininess) {
     return pow(max(dot(n, h), 0.0), shininess) * (shininess + 8.0) / 25.0;
 }
 
+vec3 encode(vec3 color) {
+    // gentle filmic shoulder so highlights roll off instead of clipping, then sRGB gamma
+    color = color / (1.0 + 0.15 * color);
+    return pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2));
+}
+
 #if defined VERTEX_SHADER
 
 in vec3 in_position;
@@ -56,7 +63,7 @@ out vec3 v_world;
 // borders (see lip_amount)
 out vec3 v_skin;
 out vec3 v_lip;
-out vec3 v_aux;
+centroid out vec3 v_aux;
 uniform vec3 lip_color;
 uniform vec2 lip_specular;
 #else
@@ -73,7 +80,9 @@ void main() {
     gl_Position = view_projection * world;
 #if defined EYE_PASS
     v_aux = in_aux;
-    v_normal = n;
+    // the direction from the eye's centre: interpolated and normalised per pixel it is the
+    // sphere's exact normal, so the catchlight stays round
+    v_normal = mat3(skin) * in_aux;
     v_world = world.xyz;
 #else
     vec3 v = normalize(camera_position - world.xyz);
@@ -93,13 +102,13 @@ void main() {
         + 0.4 * fill_color * specular(n, fill_direction, v, in_shading.y);
     vec3 lit = in_color * light + in_shading.z * shine * sqrt(in_occlusion);
 #if defined SKIN_PASS
-    v_skin = lit;
+    v_skin = encode(lit);
     vec3 lip_shine = key_color * specular(n, key_direction, v, lip_specular.x)
         + 0.4 * fill_color * specular(n, fill_direction, v, lip_specular.x);
-    v_lip = lip_color * light + lip_specular.y * lip_shine * sqrt(in_occlusion);
+    v_lip = encode(lip_color * light + lip_specular.y * lip_shine * sqrt(in_occlusion));
     v_aux = in_aux;
 #else
-    v_color = lit;
+    v_color = encode(lit);
 #endif
 #endif
 }
@@ -113,7 +122,7 @@ in vec3 v_world;
 #elif defined SKIN_PASS
 in vec3 v_skin;
 in vec3 v_lip;
-in vec3 v_aux;
+centroid in vec3 v_aux;
 #else
 in vec3 v_color;
 #endif
@@ -122,12 +131,6 @@ uniform vec3 iris_color;
 uniform vec3 sclera_color;
 
 out vec4 fragment;
-
-vec3 encode(vec3 color) {
-    // gentle filmic shoulder so highlights roll off instead of clipping, then sRGB gamma
-    color = color / (1.0 + 0.15 * color);
-    return pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2));
-}
 
 #if defined EYE_PASS
 vec3 eye_albedo(vec3 direction) {
@@ -143,15 +146,20 @@ vec3 eye_albedo(vec3 direction) {
 }
 
 void main() {
-    vec3 n = normalize(v_normal);
     vec3 v = normalize(camera_position - v_world);
+    vec3 n = normalize(v_normal);
     vec3 albedo = eye_albedo(normalize(v_aux));
     vec3 light = sky_color * 0.8 + key_color * wrapped(n, key_direction, 0.3)
         + fill_color * wrapped(n, fill_direction, 0.3);
-    // a crisp catchlight of the key light on the cornea, and a faint one of the fill
-    float glint = smoothstep(0.993, 0.996, dot(n, normalize(key_direction + v)));
-    float fill_glint = smoothstep(0.996, 0.998, dot(n, normalize(fill_direction + v)));
-    vec3 color = albedo * light + vec3(1.6) * glint + vec3(0.35) * fill_glint;
+    // A crisp catchlight on the cornea, up and to the key light's side of the pupil wherever
+    // the camera is (a lit room's window in the eye: it makes the eyes look alive), and a
+    // faint one of the fill light.
+    vec3 right = normalize(cross(v, vec3(0.0, 1.0, 0.0)));
+    vec3 up = cross(right, v);
+    vec3 window = normalize(v + 0.2 * up - 0.15 * right * sign(dot(right, key_direction)));
+    float glint = smoothstep(0.9955, 0.9975, dot(n, window));
+    float fill_glint = smoothstep(0.997, 0.9985, dot(n, normalize(fill_direction + v)));
+    vec3 color = albedo * light + vec3(1.4) * glint + vec3(0.3) * fill_glint;
     fragment = vec4(encode(color), 1.0);
 }
 
@@ -162,12 +170,12 @@ void main() {
     // edge is crisp at any tessellation.
     float border = v_aux.x >= 0.0 ? v_aux.y : v_aux.z;
     float lip = smoothstep(-0.00055, 0.00055, border - abs(v_aux.x));
-    fragment = vec4(encode(mix(v_skin, v_lip, lip)), 1.0);
+    fragment = vec4(mix(v_skin, v_lip, lip), 1.0);
 }
 
 #else
 void main() {
-    fragment = vec4(encode(v_color), 1.0);
+    fragment = vec4(v_color, 1.0);
 }
 #endif
 

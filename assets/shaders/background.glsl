@@ -9,6 +9,8 @@
 uniform vec3 top_color;
 uniform vec3 bottom_color;
 uniform int rows;
+// -1 draws upside down (offscreen frames are drawn so that they read back top row first)
+uniform float flip;
 
 out vec3 v_color;
 
@@ -18,7 +20,7 @@ void main() {
     float x = float(gl_VertexID % 2) * 2.0 - 1.0;
     vec3 color = mix(bottom_color, top_color, smoothstep(0.0, 1.0, height));
     v_color = pow(color, vec3(1.0 / 2.2));
-    gl_Position = vec4(x, height * 2.0 - 1.0, 0.999, 1.0);
+    gl_Position = vec4(x, flip * (height * 2.0 - 1.0), 0.999, 1.0);
 }
 
 #elif defined FRAGMENT_SHADER
