@@ -10,7 +10,7 @@ from app.agent.skeleton import JOINT_INDEX, REST_POSITIONS, blend_weights
 from app.agent.style import Style
 
 SPINE_LEVELS = [(1.05, "vl2"), (1.2, "vt10"), (1.3, "vt6"), (1.39, "vt3")]
-NECK_LEVELS = [(1.46, "vt3"), (1.515, "vc4"), (1.575, "skullbase")]
+NECK_LEVELS = [(1.47, "vt3"), (1.52, "vc4"), (1.575, "skullbase")]
 NECK_RADII = (0.056, 0.051)
 
 
@@ -26,7 +26,7 @@ def build_neck(style: Style) -> Part:
         return np.stack([rx * taper * np.sin(u), y, _neck_centre_z(y) + rz * taper * np.cos(u)], -1)
 
     part = grid_part(
-        surface, np.linspace(-np.pi, np.pi, 29)[:-1], np.linspace(1.59, 1.46, 9),
+        surface, np.linspace(-np.pi, np.pi, 29)[:-1], np.linspace(1.59, 1.47, 9),
         color=style.skin, material=Material.SKIN, joint=0, wrap=True,
     )  # fmt: skip
     part.joints, part.weights = blend_weights(part.positions[:, 1], NECK_LEVELS)
@@ -40,9 +40,9 @@ def build_neck(style: Style) -> Part:
 # rounded chest, shoulders that slope from the neck and round over the deltoids into the arms
 _TORSO = (
     (1.08, 0.145, 0.092, -0.028), (1.20, 0.150, 0.100, -0.022), (1.30, 0.160, 0.106, -0.016),
-    (1.36, 0.182, 0.100, -0.018), (1.405, 0.210, 0.084, -0.022), (1.432, 0.200, 0.072, -0.022),
-    (1.458, 0.182, 0.064, -0.021), (1.477, 0.142, 0.060, -0.02), (1.492, 0.092, 0.060, -0.02),
-    (1.503, 0.068, 0.063, -0.02),
+    (1.36, 0.182, 0.100, -0.018), (1.405, 0.210, 0.086, -0.022), (1.44, 0.204, 0.074, -0.022),
+    (1.466, 0.182, 0.066, -0.021), (1.487, 0.142, 0.062, -0.02), (1.503, 0.094, 0.061, -0.02),
+    (1.514, 0.068, 0.063, -0.02),
 )  # fmt: skip
 _PROFILE = PchipInterpolator(np.array(_TORSO)[:, 0], np.array(_TORSO)[:, 1:])
 TORSO_TOP = _TORSO[-1][0]
@@ -81,7 +81,7 @@ def _skin_torso(part: Part) -> None:
     x, y = part.positions[:, 0], part.positions[:, 1]
     joints, weights = blend_weights(y, SPINE_LEVELS)
     shoulder = smoothstep(0.07, 0.15, np.abs(x)) * smoothstep(1.35, 1.45, y)
-    neck = smoothstep(1.475, 1.5, y) * 0.5
+    neck = smoothstep(1.488, 1.512, y) * 0.5
     side = np.where(x >= 0, "l", "r")
     clavicle = np.array([JOINT_INDEX[f"{s}_acromioclavicular"] for s in side])
     weights[:, :2] *= (1.0 - shoulder - neck)[:, None]

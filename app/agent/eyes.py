@@ -17,7 +17,7 @@ from app.agent.mesh import Material, Part, grid_part, smoothstep
 from app.agent.skeleton import EYE_RADIUS, JOINT_INDEX, JOINTS
 from app.agent.style import Style
 
-UPPER_REST: Final[float] = np.radians(27.0)
+UPPER_REST: Final[float] = np.radians(30.0)
 """Elevation of the upper lid's edge above the eye centre at rest (rad)."""
 LOWER_REST: Final[float] = np.radians(-31.0)
 CLOSED: Final[float] = np.radians(-9.0)
@@ -156,8 +156,9 @@ def build_brow(side: str, style: Style) -> Part:
     along = np.linspace(0.0, 1.0, 22)
     across = np.linspace(-1.0, 1.0, 5)
     x = sign * (0.0125 + 0.045 * along)
-    centre_y = 1.6875 + 0.0065 * np.sin(np.pi * np.clip(along / 1.25, 0, 1)) ** 1.2 - 0.002 * along
-    height = (0.0033 * (1 - along) + 0.0012 * along) * (
+    # a soft, gently arched brow: friendly rather than stern or surprised
+    centre_y = 1.6885 + 0.0045 * np.sin(np.pi * np.clip(along / 1.25, 0, 1)) ** 1.2 - 0.002 * along
+    height = (0.0036 * (1 - along) + 0.0014 * along) * (
         1 - (1 - smoothstep(0.0, 0.12, along)) * 0.4
     )
     xx = np.broadcast_to(x, (len(across), len(along)))

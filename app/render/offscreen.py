@@ -57,22 +57,11 @@ class OffscreenRenderer:
         self.renderer = Renderer(self.ctx, model)
         self._draw_target = self._framebuffer(samples)
         self._read_target = self._framebuffer(0) if samples else self._draw_target
-        self._backdrop = None if samples else self._render_backdrop()
 
     def _framebuffer(self, samples: int) -> moderngl.Framebuffer:
         color = self.ctx.renderbuffer(self.size, 4, samples=samples)
         depth = self.ctx.depth_renderbuffer(self.size, samples=samples)
         return self.ctx.framebuffer([color], depth)
-
-    def _render_backdrop(self) -> moderngl.Framebuffer:
-        """The background with a cleared depth buffer, copied into each frame before the agent
-        is drawn (a copy costs llvmpipe far less than drawing every background pixel)."""
-        backdrop = self._framebuffer(0)
-        backdrop.use()
-        self.ctx.viewport = (0, 0, *self.size)
-        self.ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        self.renderer.draw_background(flip_y=True)
-        return backdrop
 
     def render(self, pose: Pose, camera: Camera) -> np.ndarray:
         """One frame as RGB bytes [shape=(height, width, 3)], top row first."""
@@ -80,17 +69,9 @@ class OffscreenRenderer:
         return self.read()
 
     def draw(self, pose: Pose, camera: Camera) -> None:
-        if self._backdrop is not None:
-            self.ctx.copy_framebuffer(self._draw_target, self._backdrop)
         self._draw_target.use()
         self.ctx.viewport = (0, 0, *self.size)
-        self.renderer.draw(
-            pose,
-            camera,
-            aspect=self.size[0] / self.size[1],
-            flip_y=True,
-            backdrop=self._backdrop is None,
-        )
+        self.renderer.draw(pose, camera, aspect=self.size[0] / self.size[1], flip_y=True)
 
     def read(self) -> np.ndarray:
         """The last frame as RGB bytes [shape=(height, width, 3)], top row first.
@@ -111,9 +92,8 @@ class OffscreenRenderer:
 
     def release(self) -> None:
         self.renderer.release()
-        for target in {self._draw_target, self._read_target, self._backdrop}:
-            if target is not None:
-                target.release()
+        for target in {self._draw_target, self._read_target}:
+            target.release()
 
 
 def contact_sheet(images: Sequence[np.ndarray], *, columns: int = 4, gap: int = 4) -> np.ndarray:

@@ -2,8 +2,9 @@
 
 The mesh's static attributes (colours, skinning weights, shading parameters) are uploaded once.
 Each frame writes the joint matrices (24 × 16 floats) and, when the FAP values changed, the
-positions and normals of the face; the batches of :mod:`app.render.batches` are then drawn by
-the three passes of ``agent.glsl`` and the background fills what is left.
+positions and normals of the face; a prepared backdrop (background and cleared depth) is copied
+into the framebuffer, and the batches of :mod:`app.render.batches` are drawn by the three
+passes of ``agent.glsl``.
 """
 
 from __future__ import annotations
@@ -97,6 +98,7 @@ class Renderer:
         self._static, self._indices = self._upload_static()
         self._vaos = {name: self._vertex_array(program) for name, program in self.programs.items()}
         self._empty_vao = ctx.vertex_array(self.background, [])
+        self._backdrops: dict[tuple[int, int, bool], moderngl.Framebuffer] = {}
         self._set_constants(lighting or Lighting())
 
     def _upload_static(self) -> tuple[moderngl.Buffer, moderngl.Buffer]:
@@ -167,16 +169,8 @@ class Renderer:
             _uniform(program, "joint_matrices").write(joints)
             _set(program, "camera_position", camera.eye)
 
-    def draw(
-        self,
-        pose: Pose,
-        camera: Camera,
-        *,
-        aspect: float,
-        flip_y: bool = False,
-        backdrop: bool = True,
-    ) -> None:
-        """Draw the agent in ``pose`` and the background into the bound framebuffer.
+    def draw(self, pose: Pose, camera: Camera, *, aspect: float, flip_y: bool = False) -> None:
+        """Draw the background and the agent in ``pose`` into the bound framebuffer.
 
         Parameters
         ----------
@@ -186,13 +180,11 @@ class Renderer:
             Width / height of the viewport.
         flip_y : bool
             Draw upside down, so that reading the framebuffer back gives the top row first.
-        backdrop : bool
-            Clear and draw the background; ``False`` when the framebuffer already holds them
-            (see :meth:`draw_background`), which saves llvmpipe a pass over every pixel.
         """
         ctx = self.ctx
         self._upload_pose(pose, camera, aspect, flip_y)
-        if backdrop:
+        copied = self._copy_backdrop(flip_y)
+        if not copied:
             ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.front_face = "cw" if flip_y else "ccw"
@@ -207,14 +199,59 @@ class Renderer:
             )
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
-        if backdrop:
-            self.draw_background(flip_y=flip_y)
+        if not copied:
+            # after the agent, so the depth test skips every pixel it covers
+            self._draw_background(flip_y)
 
-    def draw_background(self, *, flip_y: bool = False) -> None:
-        """Draw the background where the depth buffer is still clear (all of a cleared one)."""
+    def _copy_backdrop(self, flip_y: bool) -> bool:
+        """Copy the background and a cleared depth buffer into the bound framebuffer.
+
+        A copy costs llvmpipe far less than a pass over every pixel. Multisampled targets
+        cannot receive one, and into a window's framebuffer the copy is slower than drawing
+        (measured under Xvfb): those, and unknown targets, draw the background instead.
+        """
+        target = self.ctx.fbo
+        if target is None or target is self.ctx.screen:
+            return False
+        if target.samples or target.depth_attachment is None:
+            return False
+        key = (*target.size, flip_y)
+        backdrop = self._backdrops.get(key)
+        viewport = self.ctx.viewport
+        if backdrop is None:
+            if len(self._backdrops) >= 4:  # targets of ever new sizes: keep a few
+                self._release_backdrops()
+            backdrop = self._render_backdrop(target.size, flip_y)
+            self._backdrops[key] = backdrop
+        self.ctx.copy_framebuffer(target, backdrop)
+        target.use()
+        self.ctx.viewport = viewport
+        return True
+
+    def _render_backdrop(self, size: tuple[int, int], flip_y: bool) -> moderngl.Framebuffer:
+        ctx = self.ctx
+        color = ctx.renderbuffer(size, 4)
+        depth = ctx.depth_renderbuffer(size)
+        backdrop = ctx.framebuffer([color], depth)
+        backdrop.use()
+        ctx.viewport = (0, 0, *size)
+        ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        self._draw_background(flip_y)
+        return backdrop
+
+    def _draw_background(self, flip_y: bool) -> None:
+        """The background gradient where the depth buffer is still clear."""
         self.ctx.enable(moderngl.DEPTH_TEST)
         _uniform(self.background, "flip").value = -1.0 if flip_y else 1.0
         self._empty_vao.render(moderngl.TRIANGLE_STRIP, vertices=2 * (BACKGROUND_ROWS + 1))
+
+    def _release_backdrops(self) -> None:
+        for backdrop in self._backdrops.values():
+            for attachment in (*backdrop.color_attachments, backdrop.depth_attachment):
+                if attachment is not None:
+                    attachment.release()
+            backdrop.release()
+        self._backdrops.clear()
 
     def release(self) -> None:
         resources: list[moderngl.VertexArray | moderngl.Buffer | moderngl.Program] = [
@@ -228,3 +265,4 @@ class Renderer:
         ]
         for resource in resources:
             resource.release()
+        self._release_backdrops()
