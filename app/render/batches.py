@@ -25,12 +25,10 @@ PART_PASS: Final[dict[str, Pass]] = {"head": "skin", "l_eye": "eye", "r_eye": "e
 """Pass of a part (default ``plain``)."""
 
 CULLED_PARTS: Final[frozenset[str]] = frozenset(
-    {"head", "neck", "torso", "collar", "l_arm", "r_arm", "cavity", "tongue", "lower_teeth"}
-    | {"l_eye", "r_eye"}
+    {"head", "neck", "torso", "l_arm", "r_arm", "cavity", "tongue", "l_eye", "r_eye"}
     | {f"{side}_{lid}_lid" for side in "lr" for lid in ("upper", "lower")}
 )
-"""Parts that are closed and wound outwards (checked by rendering them with and without
-culling)."""
+"""Parts that are closed (or seen from outside only) and wound outwards."""
 
 SHADING: Final[dict[Material, tuple[float, float, float, float]]] = {
     Material.SKIN: (0.45, 18.0, 0.05, 0.5),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from app.agent import faps
 from app.agent import landmarks as lm
 from app.agent.model import AgentModel
 from app.agent.pose import PoseTrack, jaw_angle, pose_from_values, posed_positions
@@ -92,3 +93,47 @@ def test_pose_track_ignores_unknown_channels_and_picks_frames(model: AgentModel,
     assert poses.frame_at(99.0) == 9
     expected = pose_from_values(model, {"open_jaw": values[3, 0], "head_pitch": values[3, 1]})
     np.testing.assert_allclose(poses.pose(3).matrices, expected.matrices, atol=1e-5)
+
+
+def test_inner_and_outer_lip_faps_move_the_lips_once(model: AgentModel) -> None:
+    vertex = _lower_lip_midpoint(model)
+    rest = model.mesh.positions[vertex]
+    both = {"raise_b_midlip": 200.0, "raise_b_midlip_o": 200.0}
+    raised = posed_positions(model, pose_from_values(model, both))[vertex]
+    assert raised[1] - rest[1] == pytest.approx(200 * lm.FAPU_METRES["MNS"], rel=0.02)
+    outer_only = posed_positions(model, pose_from_values(model, {"raise_b_midlip_o": 200.0}))
+    assert outer_only[vertex] == pytest.approx(rest)  # the mouth line is the inner contour
+
+
+def test_a_smile_raises_the_corners_and_the_cheeks(model: AgentModel) -> None:
+    mesh = model.mesh
+    head = np.arange(*mesh.parts["head"])
+    on_line = head[np.abs(mesh.positions[head, 1] - lm.MOUTH_Y) < 1e-9]
+    front = on_line[mesh.positions[on_line, 2] > 0.05]
+    corner = front[np.argmin(np.abs(mesh.positions[front, 0] - lm.MOUTH_HALF_WIDTH))]
+    smile = {"raise_l_cornerlip": 150.0, "raise_l_cornerlip_o": 150.0}
+    posed = posed_positions(model, pose_from_values(model, smile))
+    lift = posed[corner, 1] - mesh.positions[corner, 1]
+    # up by the smile gain times the FAPU amount (the cheek it carries adds a little)
+    expected = 150 * lm.FAPU_METRES["MNS"] * faps.SMILE_GAIN
+    assert expected * 0.9 < lift < expected * 1.4
+    assert posed[corner, 2] < mesh.positions[corner, 2]  # and back, around the teeth
+    # the cheek beside the nasolabial fold bunches forward; the right side stays still
+    cheek = head[np.argmin(np.linalg.norm(mesh.positions[head] - [0.037, 1.607, 0.07], axis=1))]
+    assert posed[cheek, 2] - mesh.positions[cheek, 2] > 0.0008
+    right = head[mesh.positions[head, 0] < -0.035]
+    deformed = model.deformed_positions(pose_from_values(model, smile).fap_values.astype(float))
+    np.testing.assert_allclose(deformed[right], mesh.positions[right], atol=1e-6)
+
+
+def test_torso_pitch_under_an_opposite_neck_leaves_the_head_at_its_rotation(
+    model: AgentModel,
+) -> None:
+    # the synthesizer's convention: vc4 cancels the torso's rotation, head_pitch is applied at
+    # the skull base, so the head shows the corpus' rotation relative to the room
+    values = {"vt10.pitch": -0.03, "vt6.pitch": -0.04, "vc4.pitch": 0.07, "head_pitch": 0.2}
+    matrices = pose_from_values(model, values).matrices
+    skull = matrices[JOINT_INDEX["skullbase"]][:3, :3]
+    np.testing.assert_allclose(skull, rotation_x(0.2), atol=1e-6)
+    chest = matrices[JOINT_INDEX["vt3"]][:3, :3]
+    np.testing.assert_allclose(chest, rotation_x(-0.07), atol=1e-6)

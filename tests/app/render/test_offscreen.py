@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import moderngl
 import numpy as np
+import pytest
 
 from app.agent import landmarks as lm
 from app.agent.model import AgentModel
 from app.agent.pose import pose_from_values
-from app.render.camera import preset
+from app.render import batches
+from app.render.camera import VIEWS, preset
 from app.render.offscreen import OffscreenRenderer, contact_sheet
 
 LAUGH = {
@@ -71,3 +74,37 @@ def test_contact_sheet_tiles_frames() -> None:
     sheet = contact_sheet(frames, columns=3, gap=2)
     assert sheet.shape == (2 * 10 + 3 * 2, 3 * 20 + 4 * 2, 3)
     assert sheet[2 + 10 + 2, 2, 0] == 3
+
+
+def test_culled_parts_hide_nothing(
+    model: AgentModel, gl_context: moderngl.Context, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    poses = [pose_from_values(model, {}), pose_from_values(model, LAUGH | {"head_pitch": -0.2})]
+    cameras = [preset(view) for view in VIEWS]
+
+    def frames() -> list[np.ndarray]:
+        renderer = OffscreenRenderer(model, (320, 180), ctx=gl_context)
+        images = [renderer.render(p, c).astype(int) for p in poses for c in cameras]
+        renderer.release()
+        return images
+
+    culled = frames()
+    monkeypatch.setattr(batches, "CULLED_PARTS", frozenset())
+    for with_culling, without in zip(culled, frames(), strict=True):
+        changed = np.abs(with_culling - without).max(axis=2) > 8
+        # a few silhouette pixels may differ where a mouth corner folds over
+        assert changed.mean() < 0.001
+
+
+def test_backdrop_copy_and_multisampled_frames_agree(
+    model: AgentModel, offscreen: OffscreenRenderer, gl_context: moderngl.Context
+) -> None:
+    pose = pose_from_values(model, LAUGH)
+    copied = offscreen.render(pose, preset("front")).astype(int)
+    multisampled = OffscreenRenderer(model, offscreen.size, samples=4, ctx=gl_context)
+    drawn = multisampled.render(pose, preset("front")).astype(int)
+    multisampled.release()
+    # the same picture, top row first, up to antialiased edges
+    assert np.abs(copied - drawn).mean() < 1.5
+    top, bottom = copied[:3].mean(axis=(0, 1)), copied[-3:, :3].mean(axis=(0, 1))
+    assert top.sum() > bottom.sum()  # the background's light end is at the top
