@@ -119,24 +119,20 @@ def _regions() -> dict[str, Region]:
     return regions
 
 
+CORNER_X: Final[float] = lm.MOUTH_HALF_WIDTH + 0.006
+"""Where the skin beside a mouth corner bunches up in a smile (m)."""
+
+
 def _secondaries() -> dict[str, tuple[Secondary, ...]]:
     """What a smile carries along: the raised corners bunch the cheek up and forward beside
     the nasolabial fold, which deepens into a crease from the nose's wing to past the corner;
     the lifted cheek narrows the eye from below."""
     fold = np.arctan2(1.586 - 1.617, 0.035 - 0.017)
     smile = (
-        Secondary(0.0262, 1.6015, (0.0, 0.0, -1.0), 0.016, 0.0045, fold, 0.28),
-        Secondary(0.037, 1.607, (0.25, 0.5, 1.0), 0.014, 0.01, fold, 0.8),
+        Secondary(0.0262, 1.6015, (0.0, 0.0, -1.0), 0.016, 0.0055, fold, 0.16),
+        Secondary(0.037, 1.607, (0.25, 0.5, 1.0), 0.014, 0.011, fold, 0.55),
         # the skin beside and below the corners rises with them, curving the mouth's outline
-        Secondary(
-            lm.MOUTH_HALF_WIDTH + 0.006,
-            lm.MOUTH_Y - 0.006,
-            (0.1, 1.0, -0.1),
-            0.008,
-            0.008,
-            0.0,
-            0.45,
-        ),
+        Secondary(CORNER_X, lm.MOUTH_Y - 0.006, (0.1, 1.0, -0.1), 0.011, 0.011, 0.0, 0.35),
     )
     cheek = (Secondary(0.034, 1.645, (0.0, 0.5, 1.0), 0.016, 0.008, 0.0, 0.25),)
     left = {
@@ -248,7 +244,7 @@ def normal_basis(
     basis: np.ndarray,
     deformable: np.ndarray,
     *,
-    probe: float = 0.002,
+    probe: float = 0.005,
 ) -> np.ndarray:
     """Change of each deformable vertex normal per FAP unit, linearised around the rest shape.
 
@@ -262,7 +258,8 @@ def normal_basis(
     deformable : np.ndarray [shape=(F,)]
         Their indices into ``positions``.
     probe : float
-        Largest displacement (m) of the finite-difference step.
+        Largest displacement (m) of the finite-difference step: about what a smile or a
+        pout moves, so the linearised normals stay right at the values FAPs reach.
 
     Returns
     -------

@@ -38,6 +38,8 @@ def _face_gap(y: np.ndarray) -> np.ndarray:
         0.34
         + 0.74 * temples
         + 0.3 * smoothstep(1.70, 1.645, y)
+        # swept back towards the jaw, so the side's front edge slants rather than hangs
+        + 0.22 * smoothstep(1.65, 1.59, y)
         - 0.34 * smoothstep(hairline - 0.004, hairline + 0.016, y)
     )
 
@@ -82,6 +84,8 @@ def build_hair(style: Style) -> Part:
     rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 26)])
     u = np.linspace(0.0, 1.0, 57)
     grid = _ring(rows[:, None], u[None, :])
+    # the crown closes in one point, with the normal straight up (no hole, no dark speck)
+    grid[0] = grid[0].mean(axis=0)
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(len(rows), len(u))
     rng = np.random.default_rng(7)
@@ -97,4 +101,6 @@ def build_hair(style: Style) -> Part:
     occlusion = (0.6 + 0.4 * smoothstep(BOTTOM_Y, 1.64, rows)[:, None] * np.ones_like(u)).reshape(
         -1
     )
-    return Part(positions, triangles, colors, Material.HAIR, joints, weights, occlusion=occlusion)
+    part = Part(positions, triangles, colors, Material.HAIR, joints, weights, occlusion=occlusion)
+    part.normals[: len(u)] = (0.0, 1.0, 0.0)
+    return part
