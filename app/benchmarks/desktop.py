@@ -1,0 +1,105 @@
+"""Benchmark of the desktop window: frames per second with the ImGui screens and the live agent.
+
+- ``window_fps``: median frames per second of the real loop (:class:`~app.desktop.DesktopApp`,
+  setup screen over the idle agent, vsync off) in a 1280×720 window under a private Xvfb with
+  Mesa's llvmpipe. Skipped (no key) where Xvfb or a GL window is not available.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+WARMUP_FRAMES = 20
+
+
+def _measure(frames: int) -> float:
+    from app.agent.model import build_agent
+    from app.desktop.app import DesktopApp
+    from app.desktop.gui import Gui
+    from app.desktop.setup import SetupState
+    from app.desktop.sound import Sound
+    from app.render.window import Window, WindowOptions
+    from experiment.config import load_config
+    from experiment.speech import SpeechCache
+    from experiment.storage import StudyDatabase
+    from synthesis.resources import ASSETS
+
+    config = load_config(ASSETS / "studies" / "riddles-fr.toml")
+    model = build_agent()
+    with tempfile.TemporaryDirectory() as folder:
+        db = StudyDatabase(Path(folder) / "bench.db", study=config.name)
+        window = Window(model, WindowOptions(size=(1280, 720), vsync=False))
+        gui = Gui(window)
+        sound = Sound(sample_rate=48000, frame_ms=30)
+        try:
+            setup = SetupState(config, db, "P01", sound)
+            app = DesktopApp(window, gui, model, setup, cache=SpeechCache(folder))
+            stamps: list[float] = []
+            for _ in range(WARMUP_FRAMES + frames):
+                app.step()
+                stamps.append(time.perf_counter())
+        finally:
+            sound.close()
+            gui.close()
+            window.close()
+            db.close()
+    durations = np.diff(stamps[WARMUP_FRAMES:])
+    return 1.0 / float(np.median(durations))
+
+
+def _free_display() -> int:
+    for number in range(140, 240):
+        if (
+            not Path(f"/tmp/.X11-unix/X{number}").exists()
+            and not Path(f"/tmp/.X{number}-lock").exists()
+        ):
+            return number
+    raise RuntimeError("no free X display")
+
+
+def run(quick: bool) -> dict[str, float]:
+    if shutil.which("Xvfb") is None:
+        print("bench: window_fps not measured: Xvfb is not installed", file=sys.stderr)
+        return {}
+    number = _free_display()
+    server = subprocess.Popen(
+        [
+            "Xvfb",
+            f":{number}",
+            "-screen",
+            "0",
+            "1280x720x24",
+            "+extension",
+            "GLX",
+            "-nolisten",
+            "tcp",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    previous = os.environ.get("DISPLAY")
+    try:
+        deadline = time.monotonic() + 10
+        while not Path(f"/tmp/.X11-unix/X{number}").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        os.environ["DISPLAY"] = f":{number}"
+        fps = _measure(120 if quick else 600)
+        return {"window_fps": fps}
+    except Exception as error:
+        print(f"bench: window_fps not measured: {error}", file=sys.stderr)
+        return {}
+    finally:
+        if previous is None:
+            os.environ.pop("DISPLAY", None)
+        else:
+            os.environ["DISPLAY"] = previous
+        server.terminate()
+        server.wait(timeout=10)

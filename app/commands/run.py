@@ -1,0 +1,96 @@
+"""``laughlab run --config STUDY.toml --participant ID``: one participant's session in a window.
+
+The experimenter's setup screen comes first (study, participant and their order, sound
+devices); then the participant's session, every answer committed at once. Stopped midway or
+crashed, the same command resumes at the first unanswered trial.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from app.commands.render import parse_size
+from app.errors import CommandError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "run",
+        help="run one participant's session in the desktop window",
+        description=(
+            "Opens the agent's window with the experimenter's setup screen, then runs the "
+            "participant's four riddles and questionnaires. Keys during the session: Ctrl+R "
+            "react now, Ctrl+K skip the reaction, Esc or Ctrl+Q stop (asks first; answers are "
+            "kept), F11 fullscreen. Exit status 0 when the session is complete, 1 when it was "
+            "stopped before the end (run the same command again to resume)."
+        ),
+    )
+    parser.add_argument("--config", type=Path, required=True, help="study configuration (.toml)")
+    parser.add_argument(
+        "--participant", required=True, help="participant ID (letters, digits, - _)"
+    )
+    parser.add_argument("--db", type=Path, help="study database (default: the study's database)")
+    parser.add_argument("--size", default="1280x720", help="window size WxH")
+    parser.add_argument("--fullscreen", action="store_true", help="fill the primary monitor")
+    parser.add_argument(
+        "--no-setup", action="store_true", help="skip the setup screen and start at once"
+    )
+    parser.add_argument(
+        "--redo", action="store_true", help="run a finished participant again (answers set aside)"
+    )
+    parser.add_argument(
+        "--cache", type=Path, help="speech cache folder (default: ~/.cache/laughlab/speech)"
+    )
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from app.commands.simulate import default_cache
+    from app.desktop.launch import DesktopOptions, run_desktop
+    from experiment.config import load_config
+    from experiment.plan import check_participant_id
+
+    size = parse_size(args.size)
+    config = load_config(args.config)
+    check_participant_id(args.participant)
+    database = args.db if args.db is not None else config.database
+    if database is None:
+        raise CommandError(f"{args.config}: the study names no database; give --db")
+    _refuse_finished(config, database, args.participant, redo=args.redo)
+    options = DesktopOptions(
+        cache=args.cache or default_cache(),
+        size=size,
+        fullscreen=args.fullscreen,
+        setup=not args.no_setup,
+        redo=args.redo,
+    )
+    result = run_desktop(config, args.participant, database, options)
+    if result.outcome == "completed":
+        print(f"{result.database}: {result.participant} finished ({result.answers} answers)")
+        return 0
+    if result.outcome == "cancelled":
+        print(f"{result.database}: no session started", file=sys.stderr)
+        return 1
+    print(
+        f"{result.database}: {result.participant} stopped after {result.answers} answers;"
+        " run the same command again to resume",
+        file=sys.stderr,
+    )
+    return 1
+
+
+def _refuse_finished(config: object, database: Path, participant: str, *, redo: bool) -> None:
+    """A finished participant is refused before any window opens (unless ``--redo``)."""
+    from experiment.storage import StudyDatabase
+
+    if redo or not database.is_file():
+        return
+    with StudyDatabase(database, study=config.name) as db:  # type: ignore[attr-defined]
+        record = db.participant(participant)
+    if record is not None and record.finished:
+        raise CommandError(
+            f"{database}: participant {participant!r} has finished the study ({record.number});"
+            " give --redo to run them again"
+        )

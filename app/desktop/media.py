@@ -1,0 +1,118 @@
+"""Everything the agent will perform in a session, prepared before the first screen.
+
+Speech (espeak-ng or the study's recordings) with its lip motion from the phoneme timings, the
+polite smile while the agent asks its riddle, the amused smile and the laughs with their sound.
+Preparing takes a few seconds at the setup screen; the render loop then only indexes arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+from app.desktop.performer import Performance, combine
+from experiment.config import Riddle, StudyConfig
+from experiment.plan import Plan
+from experiment.speech import Speech, SpeechCache, load_recording
+from synthesis.expressions import SmileKind, smile
+from synthesis.speech import speech_motion
+
+FPS = 60.0
+"""Frame rate of the prepared motion (the display's rate; the renderer picks by time)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Media:
+    """A session's performances.
+
+    Attributes
+    ----------
+    speech : dict
+        ``(riddle id, "question" | "answer")`` → the agent saying it.
+    laughs : dict
+        Laugh request file → the laugh with its sound.
+    amused_smile : Performance
+    """
+
+    speech: dict[tuple[str, str], Performance]
+    laughs: dict[Path, Performance]
+    amused_smile: Performance
+
+
+def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+    """Mono float samples from ``rate`` to ``target`` Hz [shape=(n',)] (polyphase filter)."""
+    from scipy.signal import resample_poly
+
+    if rate == target:
+        return np.asarray(samples, dtype=np.float32)
+    ratio = Fraction(target, rate).limit_denominator(1000)
+    resampled = resample_poly(
+        np.asarray(samples, dtype=np.float64), ratio.numerator, ratio.denominator
+    )
+    return np.clip(resampled, -1.0, 1.0).astype(np.float32)
+
+
+def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) -> Performance:
+    """The agent saying ``speech``: lips on its phonemes, a polite smile for a question."""
+    duration = speech.duration_s
+    phones = [(p.label, p.start_s, p.end_s) for p in speech.phonemes if p.end_s > p.start_s]
+    n_frames = max(1, round(duration * fps))
+    tracks = [speech_motion(phones, fps=fps, duration=duration)]
+    if polite:
+        tracks.append(smile("polite", fps=fps, duration=duration))
+    names, values = combine(tracks, fps=fps, n_frames=n_frames)
+    sound = resample(speech.samples, speech.sample_rate, sample_rate)
+    return Performance(names, values, fps, sound, sample_rate)
+
+
+def laughing(request_path: Path, *, sample_rate: int, fps: float = FPS) -> Performance:
+    """A laugh from its request file: the realizer's motion and the laughter voice."""
+    from synthesis.io import read_request
+    from synthesis.realize import realize
+    from synthesis.voice import synthesize_laugh
+
+    request = read_request(request_path)
+    animation = realize(request, fps=fps, idle=False)
+    sound = synthesize_laugh(request, sample_rate=sample_rate, seed=0).astype(np.float32)
+    return Performance(animation.names, animation.values, fps, sound, sample_rate)
+
+
+def smiling(duration: float, *, kind: SmileKind = "amused", fps: float = FPS) -> Performance:
+    """A silent smile lasting ``duration`` s (amused: the control conditions' reaction)."""
+    track = smile(kind, fps=fps, duration=duration)
+    return Performance(track.names, track.values, fps, None)
+
+
+def say(config: StudyConfig, cache: SpeechCache, riddle: Riddle, part: str) -> Speech:
+    """The riddle's question or answer as the agent speaks it (a recording wins over TTS)."""
+    audio = riddle.question_audio if part == "question" else riddle.answer_audio
+    labels = riddle.question_labels if part == "question" else riddle.answer_labels
+    if audio is not None:
+        return load_recording(audio, labels)
+    text = riddle.question if part == "question" else riddle.answer
+    voice = config.voice
+    return cache.speak(text, voice=voice.voice, rate=voice.rate, pitch=voice.pitch)
+
+
+def prepare_media(
+    config: StudyConfig, plan: Plan, cache: SpeechCache, *, sample_rate: int
+) -> Media:
+    """Prepare every performance of ``plan`` (all four trials, so a resume needs nothing new)."""
+    speech = {}
+    for trial in plan.trials:
+        if trial.role != "speaks":
+            continue
+        for part in ("question", "answer"):
+            said = say(config, cache, trial.riddle, part)
+            speech[(trial.riddle.id, part)] = spoken(
+                said, polite=part == "question", sample_rate=sample_rate
+            )
+    agent = config.agent
+    laughs = {
+        path: laughing(path, sample_rate=sample_rate)
+        for path in dict.fromkeys((agent.speaks_laugh, agent.listens_laugh))
+    }
+    return Media(speech, laughs, smiling(agent.smile_s))

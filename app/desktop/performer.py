@@ -1,0 +1,110 @@
+"""The live agent: idle motion at all times, plus what it is performing now.
+
+A :class:`Performance` is prepared before the session (speech with lip sync, a smile, a laugh)
+as one matrix of channel values and its sound. During the session :class:`LiveAgent` adds the
+current performance's frame at its playback time to the idle motion of the session time and
+turns the sum into a pose: the agent never freezes, between events or during them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.agent.model import AgentModel
+from app.agent.pose import Pose, pose_from_values
+from synthesis.idle import IdleMotion
+from synthesis.model import Track
+
+
+@dataclass(frozen=True, slots=True)
+class Performance:
+    """Motion (channel values at ``fps``) and the sound that goes with it.
+
+    Parameters
+    ----------
+    names : tuple of str [shape=(C,)]
+        Channel names (:mod:`synthesis.faps` conventions).
+    values : np.ndarray [shape=(T, C)]
+        Frame ``i`` shows time ``i / fps`` of the sound.
+    fps : float
+    sound : np.ndarray [shape=(n,)] or None
+        Mono float samples at ``sample_rate``; None for a silent performance.
+    sample_rate : int
+    """
+
+    names: tuple[str, ...]
+    values: np.ndarray = field(repr=False)
+    fps: float
+    sound: np.ndarray | None = field(default=None, repr=False)
+    sample_rate: int = 48000
+
+    @property
+    def duration(self) -> float:
+        """Seconds until both the motion and the sound have ended."""
+        motion = len(self.values) / self.fps
+        heard = 0.0 if self.sound is None else len(self.sound) / self.sample_rate
+        return max(motion, heard)
+
+    def row(self, seconds: float) -> np.ndarray:
+        """Channel values shown at ``seconds`` [shape=(C,)]; zeros after the motion ends."""
+        frame = int(np.floor(seconds * self.fps + 1e-9))
+        if frame < 0 or frame >= len(self.values):
+            return np.zeros(len(self.names))
+        return self.values[frame]
+
+
+def combine(
+    tracks: Sequence[Track], *, fps: float, n_frames: int
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """Sum tracks channel by channel (FAPs and angles add), padded or cut to ``n_frames``.
+
+    Returns the channel names and their values [shape=(n_frames, C)].
+    """
+    names: list[str] = []
+    for track in tracks:
+        names += [n for n in track.names if n not in names]
+    values = np.zeros((n_frames, len(names)))
+    for track in tracks:
+        if track.fps != fps:
+            raise ValueError(f"track at {track.fps} fps, expected {fps}")
+        count = min(n_frames, track.n_frames)
+        columns = [names.index(n) for n in track.names]
+        values[:count, columns] += track.values[:count]
+    return tuple(names), values
+
+
+class LiveAgent:
+    """Idle motion plus the current performance, as a pose for any instant.
+
+    Parameters
+    ----------
+    model : AgentModel
+    seed : int
+        Seed of the idle motion (blinks, breathing, head).
+    """
+
+    def __init__(self, model: AgentModel, *, seed: int = 0) -> None:
+        self.model = model
+        self.idle = IdleMotion(seed)
+        self.performance: Performance | None = None
+
+    def start(self, performance: Performance | None) -> None:
+        """Perform ``performance`` from its time 0 on (None: idle only)."""
+        self.performance = performance
+
+    def values(self, session_s: float, performance_s: float) -> dict[str, float]:
+        """Channel values at session time ``session_s``, ``performance_s`` into the performance."""
+        idle = self.idle.sample(np.array([session_s]))[0]
+        values = dict(zip(self.idle.channels, idle.tolist(), strict=True))
+        performance = self.performance
+        if performance is not None:
+            row = performance.row(performance_s)
+            for name, value in zip(performance.names, row.tolist(), strict=True):
+                values[name] = values.get(name, 0.0) + value
+        return values
+
+    def pose(self, session_s: float, performance_s: float) -> Pose:
+        return pose_from_values(self.model, self.values(session_s, performance_s))

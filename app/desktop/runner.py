@@ -1,0 +1,211 @@
+"""Drives the experiment's session state machine from the window, frame by frame.
+
+The state machine (:mod:`experiment.session`) decides what happens; :class:`SessionRunner`
+carries out its actions — screens, the agent's speech and reactions, timers, the listener, the
+database — and sends back the events they produce, stamped with the session clock. Every answer
+is committed the moment it is given (``SaveAnswer``), so a crash or an abort loses nothing, and
+the same command later resumes at the first unanswered trial.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from app.desktop.media import Media, smiling
+from app.desktop.performer import LiveAgent, Performance
+from app.desktop.questionnaire import QuestionnaireState
+from app.desktop.sound import Sound
+from experiment import session as s
+from experiment.config import StudyConfig
+from experiment.listener import Listener, TriggerReason
+from experiment.plan import Plan
+from experiment.storage import StudyDatabase
+
+Screen = s.ShowMessage | s.ShowRiddle | QuestionnaireState | None
+"""What the participant sees besides the agent (None: the agent alone)."""
+
+
+@dataclass
+class _Playing:
+    """The performance under way and the event its end sends."""
+
+    performance: Performance
+    finished: Callable[[float], s.Event]
+
+
+class SessionRunner:
+    """One participant's session in the window.
+
+    Parameters
+    ----------
+    config : StudyConfig
+    db : StudyDatabase
+        Open; every answer is committed to it at once.
+    plan : Plan
+    start_position : int
+        First trial to run (from :func:`experiment.storage.open_participant`).
+    media : Media
+        The performances, prepared beforehand.
+    sound : Sound
+    agent : LiveAgent
+    clock : callable
+        Monotonic seconds (injected so tests can run faster than the wall clock).
+    """
+
+    def __init__(
+        self,
+        config: StudyConfig,
+        db: StudyDatabase,
+        plan: Plan,
+        *,
+        start_position: int,
+        media: Media,
+        sound: Sound,
+        agent: LiveAgent,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.config, self.db, self.plan, self.media = config, db, plan, media
+        self.sound, self.agent, self.clock = sound, agent, clock
+        self.machine = s.Session(config, plan, start_position=start_position)
+        self.session_id = db.start_session(
+            plan.participant, kind="desktop", start_position=start_position
+        )
+        self.screen: Screen = None
+        self.finished = False
+        self.closed = False
+        self.answers_saved = 0
+        self._origin = clock()
+        self._timer: float | None = None
+        self._playing: _Playing | None = None
+        self._listener: Listener | None = None
+        self._listening_since = 0.0
+
+    @property
+    def t(self) -> float:
+        """Session time (s) since this runner started."""
+        return self.clock() - self._origin
+
+    @property
+    def listening(self) -> bool:
+        return self._listener is not None
+
+    def begin(self) -> None:
+        self.send(s.Begin(self.t))
+
+    def send(self, event: s.Event) -> None:
+        """Give the state machine one event and carry out what it asks for."""
+        logged = len(self.machine.log)
+        for action in self.machine.handle(event):
+            self._carry_out(action)
+        self.db.log(self.session_id, self.machine.log[logged:])
+
+    def _carry_out(self, action: s.Action) -> None:
+        if isinstance(action, (s.ShowMessage, s.ShowRiddle)):
+            self.screen = action
+        elif isinstance(action, (s.HideMessage, s.HideRiddle)):
+            self.screen = None
+        elif isinstance(action, s.ShowQuestionnaire):
+            self.screen = QuestionnaireState(action)
+        elif isinstance(action, s.Say):
+            speech = self.media.speech[(action.riddle, action.part)]
+            self._perform(speech, s.SpeechFinished)
+        elif isinstance(action, s.Wait):
+            self._timer = self.t + action.seconds
+        elif isinstance(action, s.StartListening):
+            self._listener = Listener(self.config.listener)
+            self._listening_since = self.t
+            self.sound.microphone_frames()  # what the room said before listening began
+        elif isinstance(action, s.StopListening):
+            self._listener = None
+        elif isinstance(action, s.PlayReaction):
+            self._perform(self._reaction(action), s.ReactionFinished)
+        elif isinstance(action, s.SaveAnswer):
+            trial = self.plan.trials[action.position - 1]
+            self.db.save_answer(
+                self.session_id, self.plan.participant, trial,
+                item=action.item, rating=action.rating, rt_s=action.rt_s,
+            )  # fmt: skip
+            self.answers_saved += 1
+        elif isinstance(action, s.TrialDone):
+            self.db.finish_trial(self.plan.participant, action.position)
+        elif isinstance(action, s.SessionDone):
+            self.close(completed=True)
+
+    def _reaction(self, action: s.PlayReaction) -> Performance:
+        if action.kind == "laugh" and action.laugh is not None:
+            return self.media.laughs[action.laugh]
+        if action.kind == "amused_smile":
+            return self.media.amused_smile
+        return smiling(action.duration_s or self.config.agent.smile_s, kind="polite")
+
+    def _perform(self, performance: Performance, finished: Callable[[float], s.Event]) -> None:
+        self.sound.play(performance.sound)
+        self.agent.start(performance)
+        self._playing = _Playing(performance, finished)
+
+    def performance_time(self) -> float:
+        """Seconds into the current performance (its sound's playback position)."""
+        return self.sound.position() if self._playing is not None else 0.0
+
+    def update(self) -> None:
+        """Once per frame: timers, the end of a performance, the microphone."""
+        now = self.t
+        if self._timer is not None and now >= self._timer:
+            self._timer = None
+            self.send(s.TimerElapsed(now))
+        playing = self._playing
+        if playing is not None and self.sound.position() >= playing.performance.duration:
+            self._playing = None
+            self.agent.start(None)
+            self.send(playing.finished(now))
+        self._listen(now)
+
+    def _listen(self, now: float) -> None:
+        frames = self.sound.microphone_frames()
+        listener = self._listener
+        if listener is None:
+            return
+        for frame in frames:
+            trigger = listener.feed(frame, agent_playing=self.sound.agent_playing)
+            if trigger is not None:
+                self._triggered(now, trigger.reason, listener)
+                return
+        if (
+            self.sound.microphone is None
+            and now - self._listening_since >= listener.config.timeout_s
+        ):
+            self._triggered(now, "timeout", listener)
+
+    def _triggered(self, now: float, reason: TriggerReason, listener: Listener) -> None:
+        trigger = listener.trigger
+        latency = None
+        if trigger is not None and trigger.speech_end_s is not None:
+            latency = trigger.time_s - trigger.speech_end_s
+        self.send(s.Triggered(now, reason, latency, listener.segments))
+
+    def react_now(self) -> None:
+        """The experimenter's key: the agent reacts now (while it listens)."""
+        if self._listener is not None:
+            self._listener.react_now()
+            self._triggered(self.t, "experimenter", self._listener)
+
+    def skip(self) -> None:
+        """The experimenter's key: no reaction, straight to the questionnaire."""
+        if self._listener is not None:
+            self.send(s.Skip(self.t))
+
+    def answer(self, item: str, rating: int) -> None:
+        self.send(s.Answered(self.t, item, rating))
+
+    def ok(self) -> None:
+        self.send(s.Ok(self.t))
+
+    def close(self, *, completed: bool) -> None:
+        """End the session row (completed: the participant has finished the study)."""
+        if self.closed:
+            return
+        self.closed = True
+        self.finished = completed
+        self.db.finish_session(self.session_id, self.plan.participant, completed=completed)
