@@ -85,7 +85,7 @@ def build_hair(style: Style) -> Part:
     u = np.linspace(0.0, 1.0, 57)
     grid = _ring(rows[:, None], u[None, :])
     # the crown closes in one point, with the normal straight up (no hole, no dark speck)
-    grid[0] = grid[0].mean(axis=0)
+    grid[0] = grid[1].mean(axis=0)
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(len(rows), len(u))
     rng = np.random.default_rng(7)

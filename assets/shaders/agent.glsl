@@ -67,8 +67,25 @@ centroid out vec3 v_aux;
 uniform vec3 lip_color;
 uniform vec2 lip_specular;
 #else
+// lit colour of the outer side and, for open shells, of the inner side
 out vec3 v_color;
+out vec3 v_back;
 #endif
+
+// Diffuse light and specular shine (linear) of a surface point with normal n, view v.
+vec3 diffuse(vec3 n, vec3 v) {
+    float wrap = in_shading.x;
+    vec3 light = (sky_color * (0.5 + 0.5 * n.y) + ground_color * (0.5 - 0.5 * n.y)) * in_occlusion;
+    light += key_color * wrapped(n, key_direction, wrap);
+    light += fill_color * wrapped(n, fill_direction, wrap);
+    float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * max(dot(n, rim_direction) + 0.3, 0.0);
+    return light + in_shading.w * rim_color * rim;
+}
+
+vec3 shine(vec3 n, vec3 v, float shininess) {
+    return (key_color * specular(n, key_direction, v, shininess)
+        + 0.4 * fill_color * specular(n, fill_direction, v, shininess)) * sqrt(in_occlusion);
+}
 
 void main() {
     mat4 skin = in_weights.x * joint_matrices[int(in_joints.x)]
@@ -86,29 +103,20 @@ void main() {
     v_world = world.xyz;
 #else
     vec3 v = normalize(camera_position - world.xyz);
-    // open shells (hair, the inner lips) are seen from both sides: light the side facing the
-    // camera (closed surfaces are culled, and their silhouettes must not flip)
-    float facing = two_sided && dot(n, v) < -0.05 ? -1.0 : 1.0;
-    n *= facing;
-    float wrap = in_shading.x;
-    vec3 light = (sky_color * (0.5 + 0.5 * n.y) + ground_color * (0.5 - 0.5 * n.y)) * in_occlusion;
-    light += key_color * wrapped(n, key_direction, wrap);
-    light += fill_color * wrapped(n, fill_direction, wrap);
-    float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * max(dot(n, rim_direction) + 0.3, 0.0);
-    light += in_shading.w * rim_color * rim;
-    // the inside of the hair is in its own shadow
-    light *= facing < 0.0 ? 0.45 : 1.0;
-    vec3 shine = key_color * specular(n, key_direction, v, in_shading.y)
-        + 0.4 * fill_color * specular(n, fill_direction, v, in_shading.y);
-    vec3 lit = in_color * light + in_shading.z * shine * sqrt(in_occlusion);
 #if defined SKIN_PASS
-    v_skin = encode(lit);
-    vec3 lip_shine = key_color * specular(n, key_direction, v, lip_specular.x)
-        + 0.4 * fill_color * specular(n, fill_direction, v, lip_specular.x);
-    v_lip = encode(lip_color * light + lip_specular.y * lip_shine * sqrt(in_occlusion));
+    // the inner lips curl into the mouth: light the side that faces the camera
+    n *= two_sided && dot(n, v) < -0.05 ? -1.0 : 1.0;
+    vec3 light = diffuse(n, v);
+    v_skin = encode(in_color * light + in_shading.z * shine(n, v, in_shading.y));
+    v_lip = encode(lip_color * light + lip_specular.y * shine(n, v, lip_specular.x));
     v_aux = in_aux;
 #else
-    v_color = encode(lit);
+    v_color = encode(in_color * diffuse(n, v) + in_shading.z * shine(n, v, in_shading.y));
+    // the fragment picks the side by the triangle's facing, so silhouettes never flip; the
+    // inside of the hair is in its own shadow
+    v_back = two_sided
+        ? encode(0.45 * in_color * diffuse(-n, v) + in_shading.z * shine(-n, v, in_shading.y))
+        : v_color;
 #endif
 #endif
 }
@@ -125,6 +133,7 @@ in vec3 v_lip;
 centroid in vec3 v_aux;
 #else
 in vec3 v_color;
+in vec3 v_back;
 #endif
 
 uniform vec3 iris_color;
@@ -175,7 +184,7 @@ void main() {
 
 #else
 void main() {
-    fragment = vec4(v_color, 1.0);
+    fragment = vec4(gl_FrontFacing ? v_color : v_back, 1.0);
 }
 #endif
 
