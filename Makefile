@@ -6,7 +6,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SYSTEM_PACKAGES := libportaudio2 espeak-ng libespeak-ng1 xvfb pulseaudio pulseaudio-utils \
-	libasound2-plugins libegl-mesa0 libgl1-mesa-dri x11-apps imagemagick \
+	libasound2-plugins libegl-mesa0 libgl1-mesa-dri x11-apps imagemagick fonts-dejavu-core \
 	r-base-core r-cran-afex r-cran-emmeans
 
 .PHONY: demo test lint typecheck pytest system venv clean

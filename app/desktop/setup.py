@@ -62,6 +62,7 @@ class SetupState:
     fullscreen: bool = False
     error: str = ""
     studies: list[Path] = field(default_factory=list)
+    described: tuple[object, tuple[bool, str]] = (None, (False, ""))
     open_database: Callable[[StudyConfig], StudyDatabase] | None = None
     """Opens the database of another study chosen on the screen (None: no switching)."""
 
@@ -141,7 +142,10 @@ def draw_setup(frame: Frame, fonts: Fonts, layout: Layout, state: SetupState) ->
             if loaded is not None:
                 _switch(state, loaded)
             _, state.participant = imgui.input_text("participant ID", state.participant)
-            ready, what = describe(state.db, state.config, state.participant)
+            key = (state.participant, str(state.db.path), str(state.config.path))
+            if state.described[0] != key:  # the database is only asked when something changed
+                state.described = (key, describe(state.db, state.config, state.participant))
+            ready, what = state.described[1]
             wrapped(what, color=GOOD if ready else WARNING)
             _devices(frame, state)
             _, state.fullscreen = imgui.checkbox("fullscreen", state.fullscreen)

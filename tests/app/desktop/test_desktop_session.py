@@ -22,7 +22,7 @@ from app.desktop import DesktopApp, DesktopOptions, run_desktop
 from app.desktop.questionnaire import QuestionnaireState
 from app.desktop.screens import AGENT_SHARE
 from experiment import session as s
-from experiment.config import StudyConfig
+from experiment.config import StudyConfig, load_config
 from experiment.design import ITEMS
 from experiment.speech import SpeechCache
 from experiment.storage import read_responses
@@ -80,6 +80,10 @@ class Participant:
             if playing is not None and name == "reaction":
                 name = "reaction-laugh" if playing.sound is not None else "reaction-smile"
             ready = playing is not None and app.runner.performance_time() > 0.6
+        elif name == "questionnaire" and app.runner is not None:
+            # three answers in, so the picture shows chosen boxes too
+            form = app.runner.screen
+            ready = isinstance(form, QuestionnaireState) and len(form.chosen) == 3
         else:
             ready = settled == SETTLE_FRAMES
         if ready and name not in self.seen:
@@ -200,11 +204,18 @@ def run_participant(config: StudyConfig, db: Path, participant: Participant, fol
 @pytest.mark.usefixtures("display", "null_sink")
 def test_whole_session_with_a_stop_and_a_resume(
     quick_config: StudyConfig,
+    monkeypatch: pytest.MonkeyPatch,
     speech_cache: SpeechCache,
     speech_folder: Path,
     tmp_path: Path,
 ) -> None:
-    db = tmp_path / "study.db"
+    target = os.environ.get("LAUGHLAB_SCREENSHOTS")
+    keep = Path(target).resolve() if target else None
+    # Relative names, as a lab types them (and as the setup screen's picture shows them).
+    monkeypatch.chdir(tmp_path)
+    shutil.copy(quick_config.path, "quick-fr.toml")
+    quick_config = load_config("quick-fr.toml")
+    db = Path("riddles-fr.db")
     shots = tmp_path / "shots"
     first = Participant(quick_config, speech_cache, shots, stop_at=(2, 4))
     assert run_participant(quick_config, db, first, speech_folder) == "aborted"
@@ -226,7 +237,6 @@ def test_whole_session_with_a_stop_and_a_resume(
                  "reaction-laugh", "questionnaire",
                  "riddle-card", "listening", "stop", "goodbye"):  # fmt: skip
         assert name in first.seen or name in second.seen, name
-    target = os.environ.get("LAUGHLAB_SCREENSHOTS")
-    if target:
+    if keep is not None:
         for picture in shots.glob("screen-*.png"):
-            shutil.copy(picture, Path(target) / picture.name)
+            shutil.copy(picture, keep / picture.name)
