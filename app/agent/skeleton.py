@@ -65,7 +65,7 @@ MAX_JOINTS: Final[int] = 24
 REST_POSITIONS: Final[np.ndarray] = np.array([j.position for j in JOINTS])
 """[shape=(J, 3)] rest position of each joint (m)."""
 
-EYE_RADIUS: Final[float] = 0.0126
+EYE_RADIUS: Final[float] = 0.0134
 """Eyeball radius (m)."""
 
 

@@ -60,11 +60,12 @@ class Lighting:
     key_direction: tuple[float, float, float] = (0.55, 0.55, 0.75)
     key_color: tuple[float, float, float] = (1.05, 0.98, 0.9)
     fill_direction: tuple[float, float, float] = (-0.8, 0.1, 0.6)
-    fill_color: tuple[float, float, float] = (0.28, 0.31, 0.36)
+    # a warm fill: the shadow side of the face stays skin-coloured rather than grey
+    fill_color: tuple[float, float, float] = (0.36, 0.33, 0.32)
     rim_direction: tuple[float, float, float] = (-0.3, 0.5, -0.8)
     rim_color: tuple[float, float, float] = (0.7, 0.72, 0.8)
-    sky_color: tuple[float, float, float] = (0.30, 0.31, 0.34)
-    ground_color: tuple[float, float, float] = (0.14, 0.12, 0.11)
+    sky_color: tuple[float, float, float] = (0.31, 0.30, 0.31)
+    ground_color: tuple[float, float, float] = (0.16, 0.13, 0.12)
 
 
 class Renderer:
