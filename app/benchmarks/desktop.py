@@ -55,6 +55,19 @@ def _measure(frames: int) -> float:
     return 1.0 / float(np.median(durations))
 
 
+def _measure_apart(frames: int) -> float:
+    """:func:`_measure` in a child process: Mesa refuses a GLX window in a process that has
+    already made an EGL context (the offscreen benchmarks run before this one)."""
+    code = f"from app.benchmarks.desktop import _measure; print(_measure({int(frames)}))"
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=600, check=False
+    )
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        raise RuntimeError(f"the window process failed ({last})")
+    return float(done.stdout.strip().splitlines()[-1])
+
+
 def _free_display() -> int:
     for number in range(140, 240):
         if (
@@ -91,8 +104,7 @@ def run(quick: bool) -> dict[str, float]:
         while not Path(f"/tmp/.X11-unix/X{number}").exists() and time.monotonic() < deadline:
             time.sleep(0.05)
         os.environ["DISPLAY"] = f":{number}"
-        fps = _measure(120 if quick else 600)
-        return {"window_fps": fps}
+        return {"window_fps": _measure_apart(120 if quick else 600)}
     except Exception as error:
         print(f"bench: window_fps not measured: {error}", file=sys.stderr)
         return {}
