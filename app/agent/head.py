@@ -204,6 +204,11 @@ def _skin_part(
     colors = skin + 0.55 * cheeks[:, None] * (blush - skin)
     nostrils = np.exp(-(((np.abs(x) - 0.0062) / 0.0028) ** 2) - ((y - 1.6152) / 0.0017) ** 2)
     occlusion = 1.0 - 0.75 * nostrils * smoothstep(0.08, 0.095, z)
+    # the light reaches neither into the nostrils nor the creases around the nose's wings:
+    # darker there in every light, so the nose reads from the front under soft lighting
+    alar = np.exp(-(((np.abs(x) - 0.0165) / 0.0022) ** 2) - ((y - 1.6215) / 0.0055) ** 2)
+    shade = 1.0 - 0.45 * nostrils * smoothstep(0.08, 0.095, z) - 0.12 * alar
+    colors = colors * shade[:, None]
     depth_in = np.where(inner != 0, np.abs(z - lm.skin_z(x, np.full_like(x, lm.MOUTH_Y))), 0.0)
     occlusion *= 1.0 - 0.8 * smoothstep(0.0, 0.009, depth_in)
     seam = np.exp(-(((y - lm.MOUTH_Y) / 0.0009) ** 2)) * (np.abs(x) < lm.MOUTH_HALF_WIDTH + 0.002)
