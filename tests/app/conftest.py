@@ -7,54 +7,60 @@ import shutil
 import subprocess
 import time
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 
 
-def _free_display() -> int:
-    for number in range(90, 190):
-        if (
-            not Path(f"/tmp/.X11-unix/X{number}").exists()
-            and not Path(f"/tmp/.X{number}-lock").exists()
-        ):
-            return number
-    raise RuntimeError("no free X display number in :90..:189")
-
-
 @pytest.fixture(scope="session")
 def xvfb_display() -> Iterator[str]:
-    """A running ``Xvfb :N -screen 0 1280x720x24 +extension GLX``; yields ``":N"``."""
+    """A running ``Xvfb :N -screen 0 1280x720x24 +extension GLX``; yields ``":N"``.
+
+    Xvfb picks a free display number itself (``-displayfd``), so test runs side by side never
+    share or steal each other's server.
+    """
     if shutil.which("Xvfb") is None:
         pytest.skip("Xvfb is not installed (Debian package xvfb)")
-    number = _free_display()
+    read_end, write_end = os.pipe()
     process = subprocess.Popen(
         [
-            "Xvfb",
-            f":{number}",
-            "-screen",
-            "0",
-            "1280x720x24",
-            "+extension",
-            "GLX",
-            "-nolisten",
-            "tcp",
+            *("Xvfb", "-displayfd", str(write_end), "-screen", "0", "1280x720x24"),
+            *("+extension", "GLX", "-nolisten", "tcp"),
         ],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        pass_fds=(write_end,),
     )
-    socket = Path(f"/tmp/.X11-unix/X{number}")
-    deadline = time.monotonic() + 10
-    while not socket.exists() and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.05)
-    if not socket.exists():
+    os.close(write_end)
+    number = _read_display_number(read_end, process)
+    if number is None:
         process.kill()
-        pytest.skip(f"Xvfb :{number} did not start")
+        pytest.skip("Xvfb did not start")
     try:
         yield f":{number}"
     finally:
         process.terminate()
         process.wait(timeout=10)
+
+
+def _read_display_number(read_end: int, process: subprocess.Popen[bytes]) -> int | None:
+    """The number Xvfb writes once it accepts connections (None if it dies or takes > 10 s)."""
+    import select
+
+    text = b""
+    deadline = time.monotonic() + 10
+    try:
+        while not text.endswith(b"\n") and time.monotonic() < deadline:
+            ready, _, _ = select.select([read_end], [], [], 0.1)
+            if ready:
+                chunk = os.read(read_end, 16)
+                if not chunk:
+                    break
+                text += chunk
+            elif process.poll() is not None:
+                break
+    finally:
+        os.close(read_end)
+    return int(text) if text.strip().isdigit() else None
 
 
 @pytest.fixture
