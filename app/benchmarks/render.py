@@ -2,7 +2,7 @@
 
 ``render_frame_ms_median`` / ``render_frame_ms_p95``: one laughing frame at 1280×720 with a
 different pose each time (FAP values and joint matrices uploaded), drawn and read back, without
-MSAA (what the window runs). ``window_fps``: frames per second of the window's main loop under
+MSAA (what the window runs). ``window_fps_agent``: frames per second of the window's main loop under
 a private Xvfb, measured in a child process (a GLX window cannot share a process with EGL).
 """
 
@@ -130,5 +130,5 @@ def run(quick: bool) -> dict[str, float]:
     return {
         "render_frame_ms_median": float(np.median(times)),
         "render_frame_ms_p95": float(np.percentile(times, 95)),
-        "window_fps": _window_fps(30 if quick else 200),
+        "window_fps_agent": _window_fps(30 if quick else 200),
     }
