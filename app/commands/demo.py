@@ -37,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.participants <= 1000:
         raise CommandError(f"--participants={args.participants} must be in 1..1000")
-    if not args.headless and os.environ.get("DISPLAY"):
+    if wants_window(args):
         window_demo = _window_demo()
         if window_demo is not None:
             return int(window_demo(args.out))
@@ -61,6 +61,11 @@ def run(args: argparse.Namespace) -> int:
     print()
     print(outputs.table1.read_text(encoding="utf-8"))
     return 0
+
+
+def wants_window(args: argparse.Namespace) -> bool:
+    """The demo opens its window when there is a display and ``--headless`` was not given."""
+    return not args.headless and bool(os.environ.get("DISPLAY"))
 
 
 def _window_demo() -> Callable[[Path], int] | None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -20,7 +20,7 @@ from app.desktop.gui import Frame, Gui
 from app.desktop.media import prepare_media
 from app.desktop.performer import LiveAgent
 from app.desktop.questionnaire import QuestionnaireState, questionnaire
-from app.desktop.runner import SessionRunner
+from app.desktop.runner import SessionRunner, StandInFactory
 from app.desktop.screens import AGENT_SHARE, Layout, abort_confirmation, message, riddle_card
 from app.desktop.setup import SetupState, draw_setup
 from app.desktop.widgets import font, panel, wrapped
@@ -59,6 +59,10 @@ class DesktopApp:
     cache : SpeechCache
     redo : bool
         Run a finished participant again (their earlier answers are set aside).
+    max_trials : int or None
+        End the session (goodbye) after this many trials instead of the plan's four.
+    stand_in : callable or None
+        Makes who tells the participant's riddles when the session starts without a microphone.
     """
 
     def __init__(
@@ -70,8 +74,11 @@ class DesktopApp:
         *,
         cache: SpeechCache,
         redo: bool = False,
+        max_trials: int | None = None,
+        stand_in: StandInFactory | None = None,
     ) -> None:
         self.window, self.gui, self.setup, self.cache, self.redo = window, gui, setup, cache, redo
+        self.max_trials, self.stand_in = max_trials, stand_in
         self.agent = LiveAgent(model)
         self.camera = preset("front")
         self.mode: Mode = "setup"
@@ -168,6 +175,15 @@ class DesktopApp:
                 runner.answer(*given.choice)
             if given.next:
                 runner.ok()
+        elif runner.telling and runner.stand_in is not None:
+            self._caption(runner.stand_in.caption)
+
+    def _caption(self, text: str) -> None:
+        """A line under the agent's face (the agent stays centred and in view)."""
+        width, height = self.layout.size
+        rect = (width * 0.2, height * 0.80, width * 0.6, height * 0.16)
+        with panel("caption", rect, fit=True), font(self.gui.fonts.regular, self.gui.fonts.body):
+            wrapped(text)
 
     def _keys(self) -> None:
         from imgui_bundle import imgui
@@ -200,10 +216,14 @@ class DesktopApp:
     def _start_session(self) -> None:
         setup = self.setup
         plan, start = open_participant(setup.db, setup.config, setup.participant, redo=self.redo)
+        if self.max_trials is not None:
+            plan = replace(plan, trials=plan.trials[: self.max_trials])
         media = prepare_media(setup.config, plan, self.cache, sample_rate=setup.sound.sample_rate)
+        sound = setup.sound
+        stand_in = self.stand_in(sound) if self.stand_in and sound.microphone is None else None
         self.runner = SessionRunner(
-            setup.config, setup.db, plan,
-            start_position=start, media=media, sound=setup.sound, agent=self.agent,
+            setup.config, setup.db, plan, start_position=start, media=media,
+            sound=sound, agent=self.agent, stand_in=stand_in,
         )  # fmt: skip
         self.mode = "session"
         self.runner.begin()

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from app.desktop.app import DesktopApp, Outcome
+from app.desktop.runner import StandInFactory
 from experiment.config import StudyConfig
 from experiment.speech import SpeechCache
 from experiment.storage import StudyDatabase
@@ -30,6 +31,8 @@ class DesktopOptions:
         Run a participant who has finished again (their answers are set aside first).
     cache : Path
         Folder of the synthesized speech.
+    max_trials : int or None
+        End with the goodbye after this many trials (None: all of the plan's).
     """
 
     cache: Path
@@ -38,6 +41,7 @@ class DesktopOptions:
     vsync: bool = True
     setup: bool = True
     redo: bool = False
+    max_trials: int | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,8 +64,12 @@ def run_desktop(
     options: DesktopOptions,
     *,
     hook: Callable[[DesktopApp], None] | None = None,
+    stand_in: StandInFactory | None = None,
 ) -> DesktopResult:
     """Run ``participant``'s session of ``config`` in a window, storing into ``database``.
+
+    ``hook`` runs once per frame, before the swap; ``stand_in`` makes who tells the
+    participant's riddles if the session starts without a microphone.
 
     Raises
     ------
@@ -93,8 +101,9 @@ def run_desktop(
         setup = SetupState(config, db, participant, sound, fullscreen=options.fullscreen)
         try:
             app = DesktopApp(
-                window, gui, model, setup, cache=SpeechCache(options.cache), redo=options.redo
-            )
+                window, gui, model, setup, cache=SpeechCache(options.cache), redo=options.redo,
+                max_trials=options.max_trials, stand_in=stand_in,
+            )  # fmt: skip
             if not options.setup:
                 app.mode = "preparing"
             outcome = app.run(hook)

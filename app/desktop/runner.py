@@ -4,27 +4,52 @@ The state machine (:mod:`experiment.session`) decides what happens; :class:`Sess
 carries out its actions — screens, the agent's speech and reactions, timers, the listener, the
 database — and sends back the events they produce, stamped with the session clock. Every answer
 is committed the moment it is given (``SaveAnswer``), so a crash or an abort loses nothing, and
-the same command later resumes at the first unanswered trial.
+the same command later resumes at the first unanswered trial. Without a microphone, a
+:class:`StandIn` (a recorded participant) can tell the participant's riddles instead.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Protocol
 
 from app.desktop.media import Media, smiling
 from app.desktop.performer import LiveAgent, Performance
 from app.desktop.questionnaire import QuestionnaireState
 from app.desktop.sound import Sound
 from experiment import session as s
-from experiment.config import StudyConfig
+from experiment.config import Riddle, StudyConfig
 from experiment.listener import Listener, TriggerReason
 from experiment.plan import Plan
 from experiment.storage import StudyDatabase
 
 Screen = s.ShowMessage | s.ShowRiddle | QuestionnaireState | None
 """What the participant sees besides the agent (None: the agent alone)."""
+
+
+class StandIn(Protocol):
+    """Who tells the participant's riddles when no microphone opened: a recorded participant.
+
+    Its recording plays to the room and reaches the listener as the microphone would, so the
+    agent reacts at the end of the answer as it would to a live participant.
+    """
+
+    instruction: str
+    """The riddle card's instruction (it says who will tell the riddle)."""
+    caption: str
+    """What the participant reads while the recording plays."""
+
+    def tell(self, riddle: Riddle) -> None:
+        """Start telling ``riddle`` (the listener is listening)."""
+
+    def stop(self) -> None:
+        """The listening is over (the agent's reaction follows)."""
+
+
+StandInFactory = Callable[[Sound], StandIn]
+"""Makes the stand-in for a session whose sound has no microphone (prepares its recordings)."""
 
 
 @dataclass
@@ -52,6 +77,8 @@ class SessionRunner:
     agent : LiveAgent
     clock : callable
         Monotonic seconds (injected so tests can run faster than the wall clock).
+    stand_in : StandIn or None
+        Tells the participant's riddles (when there is no microphone).
     """
 
     def __init__(
@@ -65,9 +92,11 @@ class SessionRunner:
         sound: Sound,
         agent: LiveAgent,
         clock: Callable[[], float] = time.monotonic,
+        stand_in: StandIn | None = None,
     ) -> None:
         self.config, self.db, self.plan, self.media = config, db, plan, media
-        self.sound, self.agent, self.clock = sound, agent, clock
+        self.sound, self.agent, self.clock, self.stand_in = sound, agent, clock, stand_in
+        self.telling = False
         self.machine = s.Session(config, plan, start_position=start_position)
         self.session_id = db.start_session(
             plan.participant, kind="desktop", start_position=start_position
@@ -102,7 +131,9 @@ class SessionRunner:
         self.db.log(self.session_id, self.machine.log[logged:])
 
     def _carry_out(self, action: s.Action) -> None:
-        if isinstance(action, (s.ShowMessage, s.ShowRiddle)):
+        if isinstance(action, s.ShowRiddle) and self.stand_in is not None:
+            self.screen = replace(action, instruction=self.stand_in.instruction)
+        elif isinstance(action, (s.ShowMessage, s.ShowRiddle)):
             self.screen = action
         elif isinstance(action, (s.HideMessage, s.HideRiddle)):
             self.screen = None
@@ -114,11 +145,10 @@ class SessionRunner:
         elif isinstance(action, s.Wait):
             self._timer = self.t + action.seconds
         elif isinstance(action, s.StartListening):
-            self._listener = Listener(self.config.listener)
-            self._listening_since = self.t
-            self.sound.microphone_frames()  # what the room said before listening began
+            self._start_listening()
         elif isinstance(action, s.StopListening):
             self._listener = None
+            self._stop_telling()
         elif isinstance(action, s.PlayReaction):
             self._perform(self._reaction(action), s.ReactionFinished)
         elif isinstance(action, s.SaveAnswer):
@@ -132,6 +162,20 @@ class SessionRunner:
             self.db.finish_trial(self.plan.participant, action.position)
         elif isinstance(action, s.SessionDone):
             self.close(completed=True)
+
+    def _start_listening(self) -> None:
+        self._listener = Listener(self.config.listener)
+        self._listening_since = self.t
+        self.sound.microphone_frames()  # what the room said before listening began
+        trial = self.machine.trial
+        if self.stand_in is not None and trial is not None:
+            self.stand_in.tell(trial.riddle)
+            self.telling = True
+
+    def _stop_telling(self) -> None:
+        if self.telling and self.stand_in is not None:
+            self.stand_in.stop()
+        self.telling = False
 
     def _reaction(self, action: s.PlayReaction) -> Performance:
         if action.kind == "laugh" and action.laugh is not None:
@@ -207,5 +251,6 @@ class SessionRunner:
         if self.closed:
             return
         self.closed = True
+        self._stop_telling()
         self.finished = completed
         self.db.finish_session(self.session_id, self.plan.participant, completed=completed)

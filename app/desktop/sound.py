@@ -5,18 +5,22 @@ first few hundred milliseconds of a new stream). The animation's clock is the pl
 of the sound the agent is making: the stream's own clock minus the time its first sample
 reached the converter. A device that fails to open is reported on the setup screen, and the
 session goes on without it: silent performances on the wall clock, the experimenter's react
-key instead of the microphone.
+key instead of the microphone. Without a microphone, a recorded participant can tell the riddle
+instead (:meth:`Sound.tell`): the recording plays to the room and is heard, paced by its own
+playback, through a :class:`RecordedMicrophone`.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Iterator
 from typing import Any, Literal
 
 import numpy as np
 
 from experiment.audio_io import AudioInput, AudioOutput
 from experiment.errors import ExperimentError
+from experiment.listener import SAMPLE_RATE
 
 START_TIMEOUT_S = 2.0
 """After this long without the device starting a sound, the wall clock takes over."""
@@ -42,6 +46,57 @@ def check_tone(sample_rate: int, *, seconds: float = 0.6) -> np.ndarray:
     return (0.3 * envelope * np.sin(2 * np.pi * pitch * times)).astype(np.float32)
 
 
+class RecordedMicrophone:
+    """A recording heard as if the microphone picked it up, at the pace of ``clock``.
+
+    Same interface as :class:`experiment.audio_io.AudioInput`: :meth:`frames` gives the frames
+    whose end ``clock`` has passed and not given before; after the recording, a quiet room.
+
+    Parameters
+    ----------
+    pcm : bytes
+        16 kHz little-endian int16 mono, the listener's format.
+    frame_ms : int
+        Length of the frames given.
+    clock : callable
+        Seconds of the recording heard so far (its playback position, so the listener hears
+        what the room hears when it hears it).
+    """
+
+    def __init__(self, pcm: bytes, *, frame_ms: int, clock: Callable[[], float]) -> None:
+        self.frame_samples = SAMPLE_RATE * frame_ms // 1000
+        self._frame_s = frame_ms / 1000.0
+        self._pcm, self._clock = pcm, clock
+        self._given = 0
+        self._silence = bytes(self.frame_samples * 2)
+
+    def _due(self) -> int:
+        return max(0, int(self._clock() / self._frame_s) - self._given)
+
+    def _frame(self, index: int) -> bytes:
+        size = self.frame_samples * 2
+        frame = self._pcm[index * size : (index + 1) * size]
+        return frame if len(frame) == size else self._silence
+
+    def frames(self, *, timeout: float = 1.0) -> Iterator[bytes]:
+        """The frames due now (waiting up to ``timeout`` s for the first one)."""
+        deadline = time.monotonic() + timeout
+        while self._due() == 0 and time.monotonic() < deadline:
+            time.sleep(self._frame_s / 3)
+        for _ in range(self._due()):
+            yield self._frame(self._given)
+            self._given += 1
+
+    def drain(self) -> int:
+        """Drop the frames due so far; returns how many."""
+        due = self._due()
+        self._given += due
+        return due
+
+    def close(self) -> None:
+        """Nothing to release (the interface of a real microphone)."""
+
+
 class Sound:
     """Output and microphone streams, reopened when the experimenter picks other devices.
 
@@ -61,12 +116,13 @@ class Sound:
         self.sample_rate = sample_rate
         self.frame_ms = frame_ms
         self.output: AudioOutput | None = None
-        self.microphone: AudioInput | None = None
+        self.microphone: AudioInput | RecordedMicrophone | None = None
         self.output_error = self.input_error = ""
         self.output_device, self.input_device = output_device, input_device
         self.level_dbfs = -120.0
         self._duration = 0.0
         self._played_at = 0.0
+        self._telling = False
         self.open_output(output_device)
         self.open_input(input_device)
 
@@ -92,6 +148,7 @@ class Sound:
 
     def play(self, samples: np.ndarray | None) -> None:
         """Start a sound now (None: a silent performance, timed by the wall clock)."""
+        self._telling = False
         self._played_at = time.monotonic()
         self._duration = 0.0 if samples is None else len(samples) / self.sample_rate
         if samples is not None and self.output is not None:
@@ -111,7 +168,28 @@ class Sound:
     @property
     def agent_playing(self) -> bool:
         """The agent's sound is playing or still echoing (the listener ignores the room)."""
-        return self.output is not None and self.output.playing
+        return self.output is not None and self.output.playing and not self._telling
+
+    def tell(self, samples: np.ndarray, pcm: bytes) -> None:
+        """Without a microphone: a recorded participant speaks to the room and is heard.
+
+        Parameters
+        ----------
+        samples : np.ndarray [shape=(n,)]
+            The recording at :attr:`sample_rate`, played through the output.
+        pcm : bytes
+            The same recording as 16 kHz int16, fed to the listener at the pace of its playback
+            (it is the participant's voice, not the agent's: :attr:`agent_playing` stays False).
+        """
+        self.play(samples)
+        self._telling = True
+        self.microphone = RecordedMicrophone(pcm, frame_ms=self.frame_ms, clock=self.position)
+
+    def stop_telling(self) -> None:
+        """Back to no microphone after :meth:`tell` (the agent's next sound replaces the tail)."""
+        if isinstance(self.microphone, RecordedMicrophone):
+            self.microphone = None
+        self._telling = False
 
     def microphone_frames(self) -> list[bytes]:
         """The frames recorded since the last call (never waits); updates :attr:`level_dbfs`."""
