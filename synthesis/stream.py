@@ -42,7 +42,11 @@ class LaughStream:
     model : LaughModel or None
         Default: the shipped model.
     fps : float
-    selection : {"viterbi", "greedy"}
+    selection : {"greedy", "viterbi"}
+        ``greedy`` (the default, the paper's real-time choice) decides every segment at the
+        start in about a millisecond, so no frame waits; ``viterbi`` gives the exact minimum of
+        eq. 4 online, committing choices as the dynamic programme's survivors merge, at the cost
+        of a longer first frame and forward steps spread over the frames.
     seed : int
     idle : bool
 
@@ -59,7 +63,7 @@ class LaughStream:
         model: Any = None,
         *,
         fps: float = 25.0,
-        selection: Selection = "viterbi",
+        selection: Selection = "greedy",
         seed: int = 0,
         idle: bool = True,
     ) -> None:
@@ -90,13 +94,19 @@ class LaughStream:
         self.selection = OnlineSelection(self._model.headbrow, self._request, method=selection)
         self._head_brow = np.empty((self.n_frames, len(HEAD_BROW_CHANNELS)))
         self._head_brow_ready = 0
+        if selection == "greedy":
+            # Greedy choices need only the past: make them all now (microseconds each), so
+            # no frame waits for one.
+            self.selection.index(len(self._request.phonemes) - 1)
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
         self._body = BodyController(fps=self.fps, gains=self._model.body, seed=seed)
         self._duchenne = duchenne_face(self._request, self._times)
-        self._idle = IdleMotion(seed, amplitude=IDLE_AMPLITUDE) if idle else None
+        motion = IdleMotion(seed, amplitude=IDLE_AMPLITUDE) if idle else None
+        # Idle motion is a pure function of time: all of it now costs less than a few frames.
+        self._idle = None if motion is None else motion.sample(self._times)
         layers = [LIP_JAW_CHANNELS, HEAD_BROW_CHANNELS, body_channels(), DUCHENNE_CHANNELS]
-        if self._idle is not None:
-            layers.append(self._idle.channels)
+        if motion is not None:
+            layers.append(motion.channels)
         self._layout = Layout.of([tuple(names) for names in layers])
         self.names = self._layout.names
         self._next = 0
@@ -126,7 +136,7 @@ class LaughStream:
         body = self._body.step(head_brow[0, self._pitch])[None, :]
         layers = [lips, head_brow, body, self._duchenne[window]]
         if self._idle is not None:
-            layers.append(self._idle.sample(self._times[window]))
+            layers.append(self._idle[window])
         frame = self._layout.apply(layers)[0]
         self.selection.advance()
         return frame

@@ -1,10 +1,12 @@
 """Synthesis benchmarks: real-time factor of the full realizer, first-frame and per-frame cost.
 
 - ``synth_realtime_factor``: seconds of full multimodal animation (25 fps, Viterbi, with idle
-  and Duchenne layers) per second of compute, on 10 s laughs, BLAS limited to one thread;
+  and Duchenne layers) per second of compute, on 10 s laughs, BLAS limited to one thread
+  (``_greedy``: with the paper's greedy segment choice);
 - ``synth_first_frame_ms``: from a laugh request to the first frame of the live stream;
-- ``stream_frame_us_p99``: 99th percentile of the per-frame cost of the live stream (exact
-  online Viterbi); ``_greedy`` variants: the same with the paper's greedy segment choice;
+- ``stream_frame_us_p99``: 99th percentile of the per-frame cost of the live stream with its
+  default (the paper's greedy segment choice); ``_viterbi`` variants: the same with the exact
+  online Viterbi choice;
 - ``voice_realtime_factor_16k`` / ``_44k``: seconds of laughter sound per second of compute.
 """
 
@@ -50,6 +52,7 @@ def run(quick: bool) -> dict[str, float]:
     laughs = ten_second_laughs(3 if quick else 10)
     realize(laughs[0], model)  # warm caches and imports
     factors: list[float] = []
+    greedy_factors: list[float] = []
     first_frames: dict[str, list[float]] = {"viterbi": [], "greedy": []}
     frame_costs: dict[str, list[float]] = {"viterbi": [], "greedy": []}
     with threadpool_limits(limits=1):
@@ -57,6 +60,9 @@ def run(quick: bool) -> dict[str, float]:
             started = time.perf_counter()
             animation = realize(laugh, model, fps=25.0, selection="viterbi")
             factors.append(animation.duration / (time.perf_counter() - started))
+            started = time.perf_counter()
+            animation = realize(laugh, model, fps=25.0, selection="greedy")
+            greedy_factors.append(animation.duration / (time.perf_counter() - started))
             for selection in ("viterbi", "greedy"):
                 started = time.perf_counter()
                 stream = LaughStream(laugh, model, fps=25.0, selection=selection)
@@ -73,8 +79,9 @@ def run(quick: bool) -> dict[str, float]:
         "voice_realtime_factor_16k": measure_speed(sample_rate=16000, repeats=repeats),
         "voice_realtime_factor_44k": measure_speed(sample_rate=44100, repeats=repeats),
         "synth_realtime_factor": statistics.median(factors),
-        "synth_first_frame_ms": statistics.median(first_frames["viterbi"]),
-        "stream_frame_us_p99": float(np.percentile(frame_costs["viterbi"], 99)),
-        "synth_first_frame_ms_greedy": statistics.median(first_frames["greedy"]),
-        "stream_frame_us_p99_greedy": float(np.percentile(frame_costs["greedy"], 99)),
+        "synth_realtime_factor_greedy": statistics.median(greedy_factors),
+        "synth_first_frame_ms": statistics.median(first_frames["greedy"]),
+        "stream_frame_us_p99": float(np.percentile(frame_costs["greedy"], 99)),
+        "synth_first_frame_ms_viterbi": statistics.median(first_frames["viterbi"]),
+        "stream_frame_us_p99_viterbi": float(np.percentile(frame_costs["viterbi"], 99)),
     }

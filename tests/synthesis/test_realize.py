@@ -13,7 +13,7 @@ import pytest
 from synthesis import Animation, LaughRequest, Phoneme, SynthesisError
 from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS, LIP_JAW_CHANNELS, body_channels
 from synthesis.io import read_request
-from synthesis.realize import realize, realize_with_report, with_prosody
+from synthesis.realize import Selection, realize, realize_with_report, with_prosody
 from synthesis.resources import ASSETS
 from synthesis.stream import LaughStream
 
@@ -84,10 +84,12 @@ def test_mlpg_smoother_gives_a_smooth_close_trajectory(laugh: LaughRequest) -> N
     assert np.sqrt(np.mean((smooth - plain) ** 2)) < 0.25 * plain.std()
 
 
-@pytest.mark.parametrize("fps", [25.0, 60.0])
-def test_stream_matches_the_offline_animation(laugh: LaughRequest, fps: float) -> None:
-    offline = realize(laugh, fps=fps, seed=4)
-    stream = LaughStream(laugh, fps=fps, seed=4)
+@pytest.mark.parametrize(("fps", "selection"), [(25.0, "viterbi"), (60.0, "greedy")])
+def test_stream_matches_the_offline_animation(
+    laugh: LaughRequest, fps: float, selection: Selection
+) -> None:
+    offline = realize(laugh, fps=fps, seed=4, selection=selection)
+    stream = LaughStream(laugh, fps=fps, seed=4, selection=selection)
     assert stream.names == offline.names
     rows = [stream.next_frame() for _ in range(10)]
     rows.extend(stream.frames_until(1e9))
