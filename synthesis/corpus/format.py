@@ -176,18 +176,24 @@ def _entry(data: object, subjects: set[str], path: Path) -> EpisodeEntry:
     return EpisodeEntry(episode, subject, audio, segmentation, motion, float(intensity))
 
 
-def load_episode(corpus: Corpus, entry: EpisodeEntry) -> Episode:
-    """Read one episode's segmentation, audio (→ Praat prosody) and motion."""
+def read_segmentation(corpus: Corpus, entry: EpisodeEntry) -> LaughRequest:
+    """An episode's pseudo-phonemes from its TextGrid, labels mapped by the corpus's table."""
     from synthesis.io.textgrid import read_intervals
-    from synthesis.prosody import prosody_from_file
 
     segmentation = corpus.root / entry.segmentation
     intervals = read_intervals(segmentation)
     mapped = [(start, end, corpus.label_map.get(label, label)) for start, end, label in intervals]
     try:
-        request = LaughRequest.from_intervals(mapped, intensity=entry.intensity)
+        return LaughRequest.from_intervals(mapped, intensity=entry.intensity)
     except SynthesisError as error:
         raise _fail(segmentation, str(error)) from None
+
+
+def load_episode(corpus: Corpus, entry: EpisodeEntry) -> Episode:
+    """Read one episode's segmentation, audio (→ Praat prosody) and motion."""
+    from synthesis.prosody import prosody_from_file
+
+    request = read_segmentation(corpus, entry)
     audio = corpus.root / entry.audio
     prosody, _ = fit_prosody(prosody_from_file(audio), request.duration)
     request = LaughRequest(request.phonemes, prosody=prosody, intensity=entry.intensity)
