@@ -8,7 +8,6 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -68,44 +67,16 @@ def _measure_apart(frames: int) -> float:
     return float(done.stdout.strip().splitlines()[-1])
 
 
-def _free_display() -> int:
-    for number in range(140, 240):
-        if (
-            not Path(f"/tmp/.X11-unix/X{number}").exists()
-            and not Path(f"/tmp/.X{number}-lock").exists()
-        ):
-            return number
-    raise RuntimeError("no free X display")
-
-
 def run(quick: bool) -> dict[str, float]:
-    if shutil.which("Xvfb") is None:
-        print("bench: window_fps not measured: Xvfb is not installed", file=sys.stderr)
-        return {}
-    number = _free_display()
-    server = subprocess.Popen(
-        [
-            "Xvfb",
-            f":{number}",
-            "-screen",
-            "0",
-            "1280x720x24",
-            "+extension",
-            "GLX",
-            "-nolisten",
-            "tcp",
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    from app.errors import CommandError
+    from app.render.xvfb import virtual_display
+
     previous = os.environ.get("DISPLAY")
     try:
-        deadline = time.monotonic() + 10
-        while not Path(f"/tmp/.X11-unix/X{number}").exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        os.environ["DISPLAY"] = f":{number}"
-        return {"window_fps": _measure_apart(120 if quick else 600)}
-    except Exception as error:
+        with virtual_display() as display:
+            os.environ["DISPLAY"] = display
+            return {"window_fps": _measure_apart(120 if quick else 600)}
+    except (CommandError, RuntimeError, subprocess.SubprocessError) as error:
         print(f"bench: window_fps not measured: {error}", file=sys.stderr)
         return {}
     finally:
@@ -113,5 +84,3 @@ def run(quick: bool) -> dict[str, float]:
             os.environ.pop("DISPLAY", None)
         else:
             os.environ["DISPLAY"] = previous
-        server.terminate()
-        server.wait(timeout=10)

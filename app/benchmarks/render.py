@@ -8,11 +8,9 @@ a private Xvfb, measured in a child process (a GLX window cannot share a process
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -89,40 +87,22 @@ def _frame_times(repeats: int) -> np.ndarray:
 
 
 def _window_fps(frames: int) -> float:
-    if shutil.which("Xvfb") is None:
-        return float("nan")
-    number = next(n for n in range(150, 250) if not Path(f"/tmp/.X11-unix/X{n}").exists())
-    server = subprocess.Popen(
-        [
-            "Xvfb",
-            f":{number}",
-            "-screen",
-            "0",
-            "1280x720x24",
-            "+extension",
-            "GLX",
-            "-nolisten",
-            "tcp",
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    from app.errors import CommandError
+    from app.render.xvfb import virtual_display
+
     try:
-        deadline = time.monotonic() + 10
-        while not Path(f"/tmp/.X11-unix/X{number}").exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        result = subprocess.run(
-            [sys.executable, "-c", WINDOW_SCRIPT.replace("{frames}", str(frames))],
-            capture_output=True,
-            text=True,
-            timeout=300,
-            check=False,
-            env={"DISPLAY": f":{number}", "PATH": "/usr/bin:/bin"},
-        )
-        return float(result.stdout.split()[-1]) if result.returncode == 0 else float("nan")
-    finally:
-        server.terminate()
-        server.wait(timeout=10)
+        with virtual_display() as display:
+            result = subprocess.run(
+                [sys.executable, "-c", WINDOW_SCRIPT.replace("{frames}", str(frames))],
+                capture_output=True,
+                text=True,
+                timeout=300,
+                check=False,
+                env={"DISPLAY": display, "PATH": "/usr/bin:/bin"},
+            )
+    except CommandError:
+        return float("nan")
+    return float(result.stdout.split()[-1]) if result.returncode == 0 else float("nan")
 
 
 def run(quick: bool) -> dict[str, float]:

@@ -1,10 +1,10 @@
-"""Fixtures of the experiment tests: shipped studies, a speech cache, a PulseAudio null sink."""
+"""Fixtures of the experiment tests: the shipped studies and a speech cache."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -73,27 +73,3 @@ def study_file(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return write
-
-
-@pytest.fixture(scope="session")
-def null_sink() -> Iterator[None]:
-    """A private PulseAudio server with a null sink (its monitor is the default source).
-
-    PortAudio lists devices when it starts, so sounddevice is re-initialised once the server
-    is up (and again after it is gone).
-    """
-    from experiment.audio_io import refresh_devices
-    from experiment.errors import ExperimentError
-    from experiment.null_sink import NullSink
-
-    sink = NullSink()
-    try:
-        sink.start()
-    except (ExperimentError, OSError, subprocess.SubprocessError) as error:
-        pytest.skip(f"no PulseAudio null sink here: {error}")
-    try:
-        refresh_devices()
-        yield
-    finally:
-        sink.stop()
-        refresh_devices()

@@ -1,12 +1,10 @@
-"""Fixtures of the desktop tests: a quick study, a speech cache, a PulseAudio null sink.
+"""Fixtures of the desktop tests: a quick study and a speech cache.
 
 The display is the private Xvfb of ``tests/app/conftest.py``.
 """
 
 from __future__ import annotations
 
-import subprocess
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -54,23 +52,3 @@ def speech_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="session")
 def speech_cache(speech_folder: Path) -> SpeechCache:
     return SpeechCache(speech_folder)
-
-
-@pytest.fixture(scope="session")
-def null_sink() -> Iterator[None]:
-    """A private PulseAudio server whose null sink's monitor is the default microphone."""
-    from experiment.audio_io import refresh_devices
-    from experiment.errors import ExperimentError
-    from experiment.null_sink import NullSink
-
-    sink = NullSink()
-    try:
-        sink.start()
-    except (ExperimentError, OSError, subprocess.SubprocessError) as error:
-        pytest.skip(f"no PulseAudio null sink here: {error}")
-    try:
-        refresh_devices()
-        yield
-    finally:
-        sink.stop()
-        refresh_devices()
