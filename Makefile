@@ -24,7 +24,7 @@ typecheck: venv
 	$(BIN)/mypy
 
 pytest: venv
-	$(BIN)/python -m pytest
+	PYTHON=$(BIN)/python bash .ci/pytest
 
 system:
 	@bash .ci/install-system $(SYSTEM_PACKAGES)
