@@ -43,17 +43,6 @@ class Clip:
     """When the reaction starts and ends (s, relative to the clip)."""
 
 
-def _resampled(samples: np.ndarray, rate: int) -> np.ndarray:
-    from math import gcd
-
-    from scipy.signal import resample_poly
-
-    if rate == SAMPLE_RATE:
-        return samples
-    divisor = gcd(rate, SAMPLE_RATE)
-    return resample_poly(samples, SAMPLE_RATE // divisor, rate // divisor)
-
-
 def _nod(duration: float) -> Track:
     """An attentive listener's small nods (head pitch down and back, 0.4 Hz)."""
     times = np.arange(round(duration * FPS)) / FPS
@@ -62,13 +51,14 @@ def _nod(duration: float) -> Track:
 
 
 def _speaking(text: str, voice: str, cache: Path) -> tuple[Track, np.ndarray, float]:
+    from app.desktop.media import resample
     from experiment.speech import SpeechCache
     from synthesis.speech import speech_motion
 
     speech = SpeechCache(cache).speak(text, voice=voice)
     phones = [(p.label, p.start_s, p.end_s) for p in speech.phonemes]
     lips = speech_motion(phones, fps=FPS, duration=speech.duration_s)
-    return lips, _resampled(np.asarray(speech.samples), speech.sample_rate), speech.duration_s
+    return lips, resample(speech.samples, speech.sample_rate, SAMPLE_RATE), speech.duration_s
 
 
 def _reaction(condition: str, model: object, laugh_path: Path) -> tuple[Track, np.ndarray | None]:

@@ -13,12 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from app.desktop.performer import Performance, combine
+from app.desktop.performer import Performance
 from experiment.config import Riddle, StudyConfig
 from experiment.plan import Plan
 from experiment.speech import Speech, SpeechCache, load_recording
 from synthesis.expressions import SmileKind, smile
 from synthesis.speech import speech_motion
+from synthesis.timeline import compose
 
 FPS = 60.0
 """Frame rate of the prepared motion (the display's rate; the renderer picks by time)."""
@@ -63,9 +64,9 @@ def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) 
     tracks = [speech_motion(phones, fps=fps, duration=duration)]
     if polite:
         tracks.append(smile("polite", fps=fps, duration=duration))
-    names, values = combine(tracks, fps=fps, n_frames=n_frames)
+    motion = compose([(0.0, track) for track in tracks], fps=fps, duration=n_frames / fps)
     sound = resample(speech.samples, speech.sample_rate, sample_rate)
-    return Performance(names, values, fps, sound, sample_rate)
+    return Performance(motion.names, motion.values, fps, sound, sample_rate)
 
 
 def laughing(request_path: Path, *, sample_rate: int, fps: float = FPS) -> Performance:

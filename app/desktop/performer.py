@@ -8,7 +8,6 @@ turns the sum into a pose: the agent never freezes, between events or during the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,7 +15,7 @@ import numpy as np
 from app.agent.model import AgentModel
 from app.agent.pose import Pose, pose_from_values
 from synthesis.idle import IdleMotion
-from synthesis.model import Track
+from synthesis.realize import Layout
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,26 +55,6 @@ class Performance:
         return self.values[frame]
 
 
-def combine(
-    tracks: Sequence[Track], *, fps: float, n_frames: int
-) -> tuple[tuple[str, ...], np.ndarray]:
-    """Sum tracks channel by channel (FAPs and angles add), padded or cut to ``n_frames``.
-
-    Returns the channel names and their values [shape=(n_frames, C)].
-    """
-    names: list[str] = []
-    for track in tracks:
-        names += [n for n in track.names if n not in names]
-    values = np.zeros((n_frames, len(names)))
-    for track in tracks:
-        if track.fps != fps:
-            raise ValueError(f"track at {track.fps} fps, expected {fps}")
-        count = min(n_frames, track.n_frames)
-        columns = [names.index(n) for n in track.names]
-        values[:count, columns] += track.values[:count]
-    return tuple(names), values
-
-
 class LiveAgent:
     """Idle motion plus the current performance, as a pose for any instant.
 
@@ -90,21 +69,25 @@ class LiveAgent:
         self.model = model
         self.idle = IdleMotion(seed)
         self.performance: Performance | None = None
+        self._layout = Layout.of([self.idle.channels])
 
     def start(self, performance: Performance | None) -> None:
         """Perform ``performance`` from its time 0 on (None: idle only)."""
         self.performance = performance
+        layers = [self.idle.channels] + ([] if performance is None else [performance.names])
+        self._layout = Layout.of(layers)
 
     def values(self, session_s: float, performance_s: float) -> dict[str, float]:
-        """Channel values at session time ``session_s``, ``performance_s`` into the performance."""
-        idle = self.idle.sample(np.array([session_s]))[0]
-        values = dict(zip(self.idle.channels, idle.tolist(), strict=True))
-        performance = self.performance
-        if performance is not None:
-            row = performance.row(performance_s)
-            for name, value in zip(performance.names, row.tolist(), strict=True):
-                values[name] = values.get(name, 0.0) + value
-        return values
+        """Channel values at session time ``session_s``, ``performance_s`` into the performance.
+
+        Combined as the realizer combines its layers: values add up, eyelid closures take the
+        maximum (a blink during a laugh's half-closed eyes shuts them, no further).
+        """
+        layers = [self.idle.sample(np.array([session_s]))]
+        if self.performance is not None:
+            layers.append(self.performance.row(performance_s)[None, :])
+        row = self._layout.apply(layers)[0]
+        return dict(zip(self._layout.names, row.tolist(), strict=True))
 
     def pose(self, session_s: float, performance_s: float) -> Pose:
         return pose_from_values(self.model, self.values(session_s, performance_s))
