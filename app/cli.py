@@ -31,6 +31,7 @@ COMMAND_MODULES = (
     "simulate",
     "export",
     "analyze",
+    "power",
     "demo",
     "bench",
 )
