@@ -23,10 +23,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from synthesis.resources import ASSETS
+from app.demo.studies import STUDY
 
 PARTICIPANTS = 16
-STUDY = ASSETS / "studies" / "riddles-en.toml"
 
 
 @dataclass(frozen=True, slots=True)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from experiment.design import CONDITIONS
 from synthesis.model import Animation, Track
 
 FPS = 25.0
@@ -22,7 +23,6 @@ SAMPLE_RATE = 44100
 SIZE = (1280, 720)
 GAP_S = 1.0
 LISTEN_S = 1.6
-CONDITIONS = ("SS", "SL", "LS", "LL")
 NAMES = {
     "SS": "agent speaks, smiles",
     "SL": "agent speaks, laughs",
@@ -76,7 +76,7 @@ def _reaction(condition: str, model: object, laugh_path: Path) -> tuple[Track, n
 
 def make_clip(condition: str, model: object, cache: Path) -> Clip:
     """One condition's performance, from the English study's first riddle and reaction laughs."""
-    from app.demo.headless import STUDY
+    from app.demo.studies import STUDY
     from experiment.config import load_config
 
     config = load_config(STUDY)
