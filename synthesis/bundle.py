@@ -28,11 +28,15 @@ import zlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
+from synthesis.body.gains import DEFAULT_GAINS, PDGains
+from synthesis.corpus.format import Corpus
 from synthesis.errors import SynthesisError
+from synthesis.headbrow.library import SegmentLibrary
+from synthesis.lipjaw.model import LipJawModel
 from synthesis.resources import ASSETS
 
 BUNDLE_FORMAT = "laughlab-model"
@@ -41,6 +45,7 @@ DEFAULT_MODEL = ASSETS / "models" / "default.npz"
 SECTIONS = ("lipjaw", "headbrow", "body")
 
 Sections = dict[str, dict[str, np.ndarray]]
+T = TypeVar("T")
 
 
 def _check_arrays(sections: Mapping[str, Mapping[str, np.ndarray]]) -> dict[str, np.ndarray]:
@@ -161,19 +166,29 @@ class LaughModel:
     ----------
     lipjaw : LipJawModel
     headbrow : SegmentLibrary
-    body : object
+    body : PDGains
         The torso/shoulder PD gains of :mod:`synthesis.body`.
     meta : dict
         What the model was trained on (informative).
     """
 
-    lipjaw: Any
-    headbrow: Any
-    body: Any
+    lipjaw: LipJawModel
+    headbrow: SegmentLibrary
+    body: PDGains
     meta: Mapping[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        parts = (
+            ("lipjaw", self.lipjaw, LipJawModel),
+            ("headbrow", self.headbrow, SegmentLibrary),
+            ("body", self.body, PDGains),
+        )
+        for name, value, kind in parts:
+            if not isinstance(value, kind):
+                raise SynthesisError(f"LaughModel.{name} must be a {kind.__name__}, got {value!r}")
 
-def _corpus_meta(corpus: Any, episodes: int) -> dict[str, Any]:
+
+def _corpus_meta(corpus: Corpus, episodes: int) -> dict[str, Any]:
     # The folder's name only: a model file must not carry the trainer's absolute paths.
     meta: dict[str, Any] = {
         "corpus": corpus.root.name,
@@ -198,10 +213,9 @@ def train_model(
     progress : callable (done, total) or None
         Called after each episode.
     """
-    from synthesis.body.gains import DEFAULT_GAINS
     from synthesis.corpus import open_corpus
     from synthesis.headbrow import build_library
-    from synthesis.lipjaw import LipJawModel, fit_cgm
+    from synthesis.lipjaw import fit_cgm
     from synthesis.lipjaw.model import accumulate
 
     corpus = open_corpus(corpus_dir)
@@ -245,23 +259,27 @@ def load_model(path: str | Path) -> LaughModel:
     SynthesisError
         Naming the file, for a missing, corrupt, truncated, foreign or inconsistent file.
     """
-    from synthesis.body.gains import PDGains
-    from synthesis.headbrow import SegmentLibrary
-    from synthesis.lipjaw import LipJawModel
-
     path = Path(path)
     sections, meta = load_bundle(path)
     missing = [name for name in SECTIONS if name not in sections]
     if missing:
         raise SynthesisError(f"{path}: model file lacks sections {missing}")
-    parts: list[Any] = []
-    for name, kind in (("lipjaw", LipJawModel), ("headbrow", SegmentLibrary), ("body", PDGains)):
-        try:
-            parts.append(kind.from_arrays(sections[name]))
-        except (ValueError, TypeError, KeyError, IndexError) as error:
-            # SynthesisError is a ValueError; the others come from malformed arrays.
-            raise SynthesisError(f"{path}: {name} section: {error}") from None
-    return LaughModel(parts[0], parts[1], parts[2], meta=meta)
+    return LaughModel(
+        _section(path, "lipjaw", LipJawModel.from_arrays, sections),
+        _section(path, "headbrow", SegmentLibrary.from_arrays, sections),
+        _section(path, "body", PDGains.from_arrays, sections),
+        meta=meta,
+    )
+
+
+def _section(
+    path: Path, name: str, read: Callable[[dict[str, np.ndarray]], T], sections: Sections
+) -> T:
+    try:
+        return read(sections[name])
+    except (ValueError, TypeError, KeyError, IndexError) as error:
+        # SynthesisError is a ValueError; the others come from malformed arrays.
+        raise SynthesisError(f"{path}: {name} section: {error}") from None
 
 
 @functools.cache
@@ -277,3 +295,12 @@ def default_model() -> LaughModel:
             "(rebuild it with 'laughlab train --corpus DIR --out assets/models/default.npz')"
         )
     return _cached_default(DEFAULT_MODEL)
+
+
+def load_model_or_default(path: str | Path | None) -> LaughModel:
+    """The model in ``path``, or the shipped default model when ``path`` is None.
+
+    For the edges of the program (the commands, the desktop): the synthesis functions take a
+    model as a required argument and never read one themselves.
+    """
+    return default_model() if path is None else load_model(Path(path))

@@ -17,7 +17,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import channel_unit
-from synthesis.model import Track
+from synthesis.model import Track, check_fps
 
 IDLE_CHANNELS = (
     "close_t_l_eyelid",
@@ -109,8 +109,9 @@ class IdleMotion:
 
     def track(self, duration: float, *, fps: float, start: float = 0.0) -> Track:
         """Idle motion over ``[start, start + duration)`` as a track."""
-        if not duration > 0 or not fps > 0:
-            raise SynthesisError(f"duration={duration!r} and fps={fps!r} must be > 0")
+        fps = check_fps(fps)
+        if not duration > 0:
+            raise SynthesisError(f"duration={duration!r} must be > 0")
         times = start + np.arange(round(duration * fps)) / fps
         units = [channel_unit(c) for c in IDLE_CHANNELS]
         return Track.from_names(fps, IDLE_CHANNELS, units, self.sample(times))

@@ -23,6 +23,24 @@ MAX_REQUEST_SECONDS = 600.0
 PROSODY_RATE = 100.0
 """Frames per second of prosody as Praat computes it for laughlab (10 ms steps)."""
 
+MIN_FPS, MAX_FPS = 1.0, 1000.0
+"""Frame rates laughlab synthesizes, renders and reads motion at."""
+
+
+def check_fps(fps: object) -> float:
+    """``fps`` as a float in :data:`MIN_FPS`..:data:`MAX_FPS`, or :class:`SynthesisError`.
+
+    The one check of a frame rate: the realizer, every motion model, tracks and the commands
+    all use it, so they accept and refuse the same rates with the same words.
+    """
+    try:
+        rate = float(fps)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise SynthesisError(f"fps={fps!r} must be a number in 1..1000") from None
+    if not (math.isfinite(rate) and MIN_FPS <= rate <= MAX_FPS):
+        raise SynthesisError(f"fps={fps!r} must be in 1..1000")
+    return rate
+
 
 def _frozen_array(values: object, *, name: str, ndim: int) -> np.ndarray:
     array = np.array(values, dtype=np.float64)
@@ -266,10 +284,7 @@ class Track:
     values: np.ndarray = field(repr=False)
 
     def __post_init__(self) -> None:
-        fps = float(self.fps)
-        if not math.isfinite(fps) or fps <= 0:
-            raise SynthesisError(f"fps={self.fps!r} must be > 0")
-        object.__setattr__(self, "fps", fps)
+        object.__setattr__(self, "fps", check_fps(self.fps))
         channels = tuple(self.channels)
         names = [c.name for c in channels]
         duplicates = sorted({n for n in names if names.count(n) > 1})

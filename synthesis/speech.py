@@ -19,7 +19,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import channel_unit
-from synthesis.model import Track
+from synthesis.model import Track, check_fps
 
 SPEECH_CHANNELS = (
     "open_jaw",
@@ -97,8 +97,7 @@ def speech_motion(
     amplitude : float
         Scales articulation (quiet or emphatic speech).
     """
-    if fps <= 0:
-        raise SynthesisError(f"fps={fps!r} must be > 0")
+    fps = check_fps(fps)
     for i, (symbol, start, end) in enumerate(phones):
         if not (np.isfinite(start) and np.isfinite(end) and end > start >= 0):
             raise SynthesisError(f"phone {i} ({symbol!r}) has bad times ({start!r}, {end!r})")

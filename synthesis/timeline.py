@@ -1,7 +1,7 @@
 """Laying several performances on one clock: speech, smiles and laughs over idle motion.
 
 :func:`compose` places tracks at start times and combines overlapping channels the way the
-realizer does (:class:`synthesis.realize.Layout`: values add up, eyelid closures take the
+realizer does (:class:`synthesis.layers.ChannelLayout`: values add up, eyelid closures take the
 maximum), over idle motion that runs the whole time — so a riddle told, a pause and a laugh
 become one animation with no frozen frame between them.
 """
@@ -14,8 +14,8 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.idle import IdleMotion
+from synthesis.layers import ChannelLayout
 from synthesis.model import Animation, Track
-from synthesis.realize import Layout
 
 
 def compose(
@@ -55,5 +55,5 @@ def compose(
         layers.append((idle.channels, idle.sample(np.arange(n_frames) / fps)))
     if not layers:
         raise SynthesisError("nothing to compose: no placements and no idle motion")
-    layout = Layout.of([names for names, _ in layers])
-    return layout.animation(fps, [values for _, values in layers])
+    layout = ChannelLayout.of([names for names, _ in layers])
+    return layout.animation(fps, layout.apply([values for _, values in layers]))

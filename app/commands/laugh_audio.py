@@ -22,7 +22,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--wav", type=Path, help="recording whose prosody (Praat) drives the voice")
     parser.add_argument("--intensity", type=float, help="override the request's intensity (0-1)")
     parser.add_argument("--sample-rate", type=int, default=44100, help="output rate (Hz)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the voice's noise sources")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of the natural contour (a request without prosody) and the voice's noise",
+    )
     parser.set_defaults(func=run)
 
 
@@ -35,9 +40,9 @@ def run(args: argparse.Namespace) -> int:
     if not 8000 <= args.sample_rate <= 192000:
         raise CommandError(f"--sample-rate={args.sample_rate} must be in 8000..192000")
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
-    from synthesis.voice import synthesize_laugh  # after reading: bad input fails fast
+    from synthesis.perform import perform  # after reading: bad input fails fast
 
-    samples = synthesize_laugh(request, sample_rate=args.sample_rate, seed=args.seed)
-    write_wav(args.out, samples, args.sample_rate)
+    performance = perform(request, None, sample_rate=args.sample_rate, seed=args.seed)
+    write_wav(args.out, performance.voice(), args.sample_rate)
     print(f"wrote {args.out} ({request.duration:.2f} s, {len(request.phonemes)} phonemes)")
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.commands.render import parse_size
+from app.commands.render import add_performance_options, parse_size
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,6 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--view", choices=("front", "side", "three-quarter"), default="front", help="camera"
     )
     parser.add_argument("--mute", action="store_true", help="no sound (the wall clock drives)")
+    add_performance_options(parser)
     parser.set_defaults(func=run)
 
 
@@ -34,19 +35,19 @@ def run(args: argparse.Namespace) -> int:
     from app.agent.pose import PoseTrack
     from app.render.camera import preset
     from app.render.clock import AudioClock, Clock, WallClock
-    from app.render.inputs import laugh_sound, load_performance
+    from app.render.inputs import load_playable
     from app.render.window import Window, WindowOptions, play
 
-    performance = load_performance(args.input)
+    performance = load_playable(args.input, model=args.model, seed=args.seed)
     model = build_agent()
     track = PoseTrack(model, performance.animation)
     window = Window(model, WindowOptions(size=size, fullscreen=args.fullscreen))
-    sound = None if args.mute else laugh_sound(performance)
+    sound = None if args.mute else performance.sound
     audio: AudioClock | None = None
     clock: Clock
     try:
         if sound is not None:
-            audio = AudioClock(sound, 44100)
+            audio = AudioClock(sound, performance.sample_rate)
             clock = audio
         else:
             clock = WallClock()

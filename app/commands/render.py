@@ -49,7 +49,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--view", choices=("front", "side", "three-quarter"), default="front", help="camera"
     )
     parser.add_argument("--samples", type=int, default=4, help="MSAA samples (0 = none)")
+    add_performance_options(parser)
     parser.set_defaults(func=run)
+
+
+def add_performance_options(parser: argparse.ArgumentParser) -> None:
+    """``--model`` and ``--seed``: how a laugh request given as INPUT is performed."""
+    parser.add_argument(
+        "--model", type=Path, help="model file for a laugh request (default: shipped)"
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the laugh's contour, voice and motion noise"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,9 +72,9 @@ def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     if suffix == ".mp4" and (size[0] % 2 or size[1] % 2):
         raise CommandError(f"--size {args.size}: H.264 video needs even width and height")
-    from app.render.inputs import laugh_sound, load_performance
+    from app.render.inputs import load_playable
 
-    performance = load_performance(args.input)
+    performance = load_playable(args.input, model=args.model, seed=args.seed)
     if performance.animation.n_frames == 0:
         raise CommandError(f"{args.input}: the animation has no frames")
     from app.agent.model import build_agent
@@ -78,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     if suffix == ".png":
         _write_sheet(args.out, renderer, track, camera)
     else:
-        _write_video(args.out, renderer, track, camera, laugh_sound(performance))
+        _write_video(args.out, renderer, track, camera, performance.sound)
     print(f"wrote {args.out} ({track.n_frames} frames at {track.fps:g} fps, {size[0]}x{size[1]})")
     return 0
 

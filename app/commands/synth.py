@@ -39,36 +39,43 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="lip/jaw trajectory: boundary-smoothed means or MLPG",
     )
     parser.add_argument("--intensity", type=float, help="override the request's intensity (0-1)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the noise and idle motion")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of the natural contour (a request without prosody), the noise and idle motion",
+    )
     parser.add_argument("--report", action="store_true", help="print a JSON report line")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from synthesis.bundle import load_model_or_default
     from synthesis.formats import EXPORT_SUFFIXES, write_animation
     from synthesis.io import read_request
-    from synthesis.realize import load_model_or_default, realize_with_report
+    from synthesis.model import check_fps
+    from synthesis.perform import perform
 
     if args.out.suffix.lower() not in EXPORT_SUFFIXES:
         raise CommandError(
             f"{args.out}: unknown output format {args.out.suffix!r} "
             f"(use one of {', '.join(EXPORT_SUFFIXES)})"
         )
-    if not 1.0 <= args.fps <= 240.0:
-        raise CommandError(f"--fps={args.fps:g} must be in 1..240")
+    check_fps(args.fps)
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
-    model = load_model_or_default(args.model)
-    animation, report = realize_with_report(
+    performance = perform(
         request,
-        model,
+        load_model_or_default(args.model),
         fps=args.fps,
+        sample_rate=None,
         selection=args.selection,
         smoother=args.smoother,
         seed=args.seed,
     )
+    animation = performance.motion()
     write_animation(animation, args.out)
-    if args.report:
-        print(json.dumps(report.to_dict()))
+    if args.report and performance.report is not None:
+        print(json.dumps(performance.report.to_dict()))
     else:
         print(f"wrote {args.out} ({animation.n_frames} frames at {args.fps:g} fps)")
     return 0

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from experiment.design import CONDITIONS
+from synthesis.bundle import LaughModel
 from synthesis.model import Animation, Track
 
 FPS = 25.0
@@ -61,20 +62,22 @@ def _speaking(text: str, voice: str, cache: Path) -> tuple[Track, np.ndarray, fl
     return lips, resample(speech.samples, speech.sample_rate, SAMPLE_RATE), speech.duration_s
 
 
-def _reaction(condition: str, model: object, laugh_path: Path) -> tuple[Track, np.ndarray | None]:
+def _reaction(
+    condition: str, model: LaughModel, laugh_path: Path
+) -> tuple[Track, np.ndarray | None]:
     from synthesis.expressions import smile
     from synthesis.io import read_request
-    from synthesis.realize import realize, with_prosody
-    from synthesis.voice import synthesize_laugh
+    from synthesis.perform import perform
 
     if condition.endswith("S"):
         return smile("amused", fps=FPS), None
-    request = with_prosody(read_request(laugh_path))
-    animation = realize(request, model, fps=FPS, idle=False)
-    return animation, synthesize_laugh(request, sample_rate=SAMPLE_RATE, seed=0)
+    performed = perform(
+        read_request(laugh_path), model, fps=FPS, sample_rate=SAMPLE_RATE, idle=False
+    )
+    return performed.motion(), performed.voice()
 
 
-def make_clip(condition: str, model: object, cache: Path) -> Clip:
+def make_clip(condition: str, model: LaughModel, cache: Path) -> Clip:
     """One condition's performance, from the English study's first riddle and reaction laughs."""
     from app.demo.studies import STUDY
     from experiment.config import load_config

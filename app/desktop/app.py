@@ -21,14 +21,15 @@ from app.desktop.media import prepare_media
 from app.desktop.performer import LiveAgent
 from app.desktop.questionnaire import QuestionnaireState, questionnaire
 from app.desktop.runner import SessionRunner, StandInFactory
-from app.desktop.screens import AGENT_SHARE, Layout, abort_confirmation, message, riddle_card
+from app.desktop.screens import AGENT_SHARE, ScreenLayout, abort_confirmation, message, riddle_card
 from app.desktop.setup import SetupState, draw_setup
 from app.desktop.widgets import font, panel, wrapped
 from app.render.camera import Camera, preset
 from app.render.window import Window
-from experiment import session as s
+from experiment import session
 from experiment.speech import SpeechCache
 from experiment.storage import open_participant
+from synthesis.bundle import default_model
 
 Mode = Literal["setup", "preparing", "session", "closed"]
 Outcome = Literal["completed", "aborted", "cancelled"]
@@ -98,8 +99,8 @@ class DesktopApp:
         return image
 
     @property
-    def layout(self) -> Layout:
-        return Layout(self.window.framebuffer_size)
+    def layout(self) -> ScreenLayout:
+        return ScreenLayout(self.window.framebuffer_size)
 
     @property
     def fullscreen(self) -> bool:
@@ -163,10 +164,10 @@ class DesktopApp:
     def _participant_screen(self, runner: SessionRunner) -> None:
         frame, fonts, layout = self.frame, self.gui.fonts, self.layout
         screen = runner.screen
-        if isinstance(screen, s.ShowMessage):
+        if isinstance(screen, session.ShowMessage):
             if message(frame, fonts, layout, screen.text, screen.ok) and screen.ok is not None:
                 runner.ok()
-        elif isinstance(screen, s.ShowRiddle):
+        elif isinstance(screen, session.ShowRiddle):
             if riddle_card(frame, fonts, layout, screen):
                 runner.ok()
         elif isinstance(screen, QuestionnaireState):
@@ -218,7 +219,10 @@ class DesktopApp:
         plan, start = open_participant(setup.db, setup.config, setup.participant, redo=self.redo)
         if self.max_trials is not None:
             plan = replace(plan, trials=plan.trials[: self.max_trials])
-        media = prepare_media(setup.config, plan, self.cache, sample_rate=setup.sound.sample_rate)
+        media = prepare_media(
+            setup.config, plan, self.cache, model=default_model(),
+            sample_rate=setup.sound.sample_rate,
+        )  # fmt: skip
         sound = setup.sound
         stand_in = self.stand_in(sound) if self.stand_in and sound.microphone is None else None
         self.runner = SessionRunner(

@@ -13,10 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from app.desktop.performer import Performance
+from app.desktop.performer import Cue
 from experiment.config import Riddle, StudyConfig
 from experiment.plan import Plan
 from experiment.speech import Speech, SpeechCache, load_recording
+from synthesis.bundle import LaughModel
 from synthesis.expressions import SmileKind, smile
 from synthesis.speech import speech_motion
 from synthesis.timeline import compose
@@ -35,12 +36,12 @@ class Media:
         ``(riddle id, "question" | "answer")`` → the agent saying it.
     laughs : dict
         Laugh request file → the laugh with its sound.
-    amused_smile : Performance
+    amused_smile : Cue
     """
 
-    speech: dict[tuple[str, str], Performance]
-    laughs: dict[Path, Performance]
-    amused_smile: Performance
+    speech: dict[tuple[str, str], Cue]
+    laughs: dict[Path, Cue]
+    amused_smile: Cue
 
 
 def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
@@ -56,7 +57,7 @@ def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
     return np.clip(resampled, -1.0, 1.0).astype(np.float32)
 
 
-def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) -> Performance:
+def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) -> Cue:
     """The agent saying ``speech``: lips on its phonemes, a polite smile for a question."""
     duration = speech.duration_s
     phones = [(p.label, p.start_s, p.end_s) for p in speech.phonemes if p.end_s > p.start_s]
@@ -66,25 +67,26 @@ def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) 
         tracks.append(smile("polite", fps=fps, duration=duration))
     motion = compose([(0.0, track) for track in tracks], fps=fps, duration=n_frames / fps)
     sound = resample(speech.samples, speech.sample_rate, sample_rate)
-    return Performance(motion.names, motion.values, fps, sound, sample_rate)
+    return Cue(motion.names, motion.values, fps, sound, sample_rate)
 
 
-def laughing(request_path: Path, *, sample_rate: int, fps: float = FPS) -> Performance:
-    """A laugh from its request file: the realizer's motion and the laughter voice."""
+def laughing(request_path: Path, model: LaughModel, *, sample_rate: int, fps: float = FPS) -> Cue:
+    """A laugh from its request file, performed: the realizer's motion and the laughter voice."""
     from synthesis.io import read_request
-    from synthesis.realize import realize
-    from synthesis.voice import synthesize_laugh
+    from synthesis.perform import perform
 
-    request = read_request(request_path)
-    animation = realize(request, fps=fps, idle=False)
-    sound = synthesize_laugh(request, sample_rate=sample_rate, seed=0).astype(np.float32)
-    return Performance(animation.names, animation.values, fps, sound, sample_rate)
+    performed = perform(
+        read_request(request_path), model, fps=fps, sample_rate=sample_rate, idle=False
+    )
+    animation = performed.animation
+    assert animation is not None  # a model was given
+    return Cue(animation.names, animation.values, fps, performed.sound, sample_rate)
 
 
-def smiling(duration: float, *, kind: SmileKind = "amused", fps: float = FPS) -> Performance:
+def smiling(duration: float, *, kind: SmileKind = "amused", fps: float = FPS) -> Cue:
     """A silent smile lasting ``duration`` s (amused: the control conditions' reaction)."""
     track = smile(kind, fps=fps, duration=duration)
-    return Performance(track.names, track.values, fps, None)
+    return Cue(track.names, track.values, fps, None)
 
 
 def say(config: StudyConfig, cache: SpeechCache, riddle: Riddle, part: str) -> Speech:
@@ -99,7 +101,7 @@ def say(config: StudyConfig, cache: SpeechCache, riddle: Riddle, part: str) -> S
 
 
 def prepare_media(
-    config: StudyConfig, plan: Plan, cache: SpeechCache, *, sample_rate: int
+    config: StudyConfig, plan: Plan, cache: SpeechCache, *, model: LaughModel, sample_rate: int
 ) -> Media:
     """Prepare every performance of ``plan`` (all four trials, so a resume needs nothing new)."""
     speech = {}
@@ -113,7 +115,7 @@ def prepare_media(
             )
     agent = config.agent
     laughs = {
-        path: laughing(path, sample_rate=sample_rate)
+        path: laughing(path, model, sample_rate=sample_rate)
         for path in dict.fromkeys((agent.speaks_laugh, agent.listens_laugh))
     }
     return Media(speech, laughs, smiling(agent.smile_s))

@@ -1,9 +1,10 @@
 """The live agent: idle motion at all times, plus what it is performing now.
 
-A :class:`Performance` is prepared before the session (speech with lip sync, a smile, a laugh)
-as one matrix of channel values and its sound. During the session :class:`LiveAgent` adds the
-current performance's frame at its playback time to the idle motion of the session time and
-turns the sum into a pose: the agent never freezes, between events or during them.
+A :class:`Cue` is what the agent plays on a signal of the session (speech with lip sync, a
+smile, a laugh), prepared beforehand as one matrix of channel values and its sound. During the
+session :class:`LiveAgent` adds the current cue's frame at its playback time to the idle motion
+of the session time and turns the sum into a pose: the agent never freezes, between events or
+during them.
 """
 
 from __future__ import annotations
@@ -15,11 +16,11 @@ import numpy as np
 from app.agent.model import AgentModel
 from app.agent.pose import Pose, pose_from_values
 from synthesis.idle import IdleMotion
-from synthesis.realize import Layout
+from synthesis.layers import ChannelLayout
 
 
 @dataclass(frozen=True, slots=True)
-class Performance:
+class Cue:
     """Motion (channel values at ``fps``) and the sound that goes with it.
 
     Parameters
@@ -30,7 +31,7 @@ class Performance:
         Frame ``i`` shows time ``i / fps`` of the sound.
     fps : float
     sound : np.ndarray [shape=(n,)] or None
-        Mono float samples at ``sample_rate``; None for a silent performance.
+        Mono float samples at ``sample_rate``; None for a silent cue.
     sample_rate : int
     """
 
@@ -56,7 +57,7 @@ class Performance:
 
 
 class LiveAgent:
-    """Idle motion plus the current performance, as a pose for any instant.
+    """Idle motion plus the current cue, as a pose for any instant.
 
     Parameters
     ----------
@@ -68,24 +69,24 @@ class LiveAgent:
     def __init__(self, model: AgentModel, *, seed: int = 0) -> None:
         self.model = model
         self.idle = IdleMotion(seed)
-        self.performance: Performance | None = None
-        self._layout = Layout.of([self.idle.channels])
+        self.cue: Cue | None = None
+        self._layout = ChannelLayout.of([self.idle.channels])
 
-    def start(self, performance: Performance | None) -> None:
+    def start(self, cue: Cue | None) -> None:
         """Perform ``performance`` from its time 0 on (None: idle only)."""
-        self.performance = performance
-        layers = [self.idle.channels] + ([] if performance is None else [performance.names])
-        self._layout = Layout.of(layers)
+        self.cue = cue
+        layers = [self.idle.channels] + ([] if cue is None else [cue.names])
+        self._layout = ChannelLayout.of(layers)
 
     def values(self, session_s: float, performance_s: float) -> dict[str, float]:
-        """Channel values at session time ``session_s``, ``performance_s`` into the performance.
+        """Channel values at session time ``session_s``, ``performance_s`` into the cue.
 
         Combined as the realizer combines its layers: values add up, eyelid closures take the
         maximum (a blink during a laugh's half-closed eyes shuts them, no further).
         """
         layers = [self.idle.sample(np.array([session_s]))]
-        if self.performance is not None:
-            layers.append(self.performance.row(performance_s)[None, :])
+        if self.cue is not None:
+            layers.append(self.cue.row(performance_s)[None, :])
         row = self._layout.apply(layers)[0]
         return dict(zip(self._layout.names, row.tolist(), strict=True))
 

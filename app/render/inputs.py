@@ -1,26 +1,27 @@
-"""What ``render`` and ``play`` accept: an animation file, or a laugh request to synthesize."""
+"""What ``render`` and ``play`` accept: an animation file, or a laugh request to perform."""
 
 from __future__ import annotations
 
-import importlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from app.errors import CommandError
-from synthesis.model import Animation, LaughRequest
+from synthesis.model import Animation
 
 ANIMATION_SUFFIXES = (".npz",)
 """Suffixes that are always animation files; a ``.json`` is one if it says so."""
 
 
 @dataclass(frozen=True, slots=True)
-class Performance:
-    """An animation and, when it came from a laugh request, that request (for its sound)."""
+class Playable:
+    """An animation to show and, when it came from a laugh request, the laugh's sound."""
 
     animation: Animation
-    request: LaughRequest | None
+    sound: np.ndarray | None = field(default=None, repr=False)
+    """Mono float samples at ``sample_rate``, t = 0 at frame 0."""
+    sample_rate: int = 44100
 
 
 def _is_animation_json(path: Path) -> bool:
@@ -29,49 +30,32 @@ def _is_animation_json(path: Path) -> bool:
     return b'"channels"' in head or b"laughlab-animation" in head
 
 
-def read_animation_file(path: Path) -> Animation:
-    """Read a ``.json``/``.npz`` animation written by ``laughlab synth``."""
-    try:
-        formats = importlib.import_module("synthesis.formats")
-        reader = formats.read_animation
-    except (ImportError, AttributeError):
-        from synthesis.formats import native
-
-        return native.read_npz(path) if path.suffix.lower() == ".npz" else native.read_json(path)
-    animation: Animation = reader(path)
-    return animation
+def is_animation_file(path: Path) -> bool:
+    """Whether ``path`` holds an animation (written by ``laughlab synth``), not a request."""
+    suffix = path.suffix.lower()
+    return suffix in ANIMATION_SUFFIXES or (suffix == ".json" and _is_animation_json(path))
 
 
-def load_performance(path: Path) -> Performance:
-    """The animation to show for ``path``: read directly, or synthesized from a laugh request.
+def load_playable(
+    path: Path, *, model: Path | None = None, sample_rate: int = 44100, seed: int = 0
+) -> Playable:
+    """The animation to show for ``path``: read directly, or performed from a laugh request
+    with the model in ``model`` (default: the shipped one, read only when needed).
 
     Raises
     ------
     CommandError
-        If ``path`` is missing, or is a laugh request while no synthesizer is installed.
+        If ``path`` is missing.
     """
+    from synthesis.bundle import load_model_or_default
+    from synthesis.formats import read_animation
+    from synthesis.io import read_request
+    from synthesis.perform import perform
+
     if not path.exists():
         raise CommandError(f"{path}: no such file or folder")
-    suffix = path.suffix.lower()
-    if suffix in ANIMATION_SUFFIXES or (suffix == ".json" and _is_animation_json(path)):
-        return Performance(read_animation_file(path), None)
-    from synthesis.io import read_request
-
+    if is_animation_file(path):
+        return Playable(read_animation(path))
     request = read_request(path)
-    try:
-        realize = importlib.import_module("synthesis.realize").realize
-    except (ImportError, AttributeError):
-        raise CommandError(
-            f"{path}: is a laugh request, but the synthesizer (synthesis.realize) is not "
-            "available; render an animation file written by 'laughlab synth' instead"
-        ) from None
-    return Performance(realize(request), request)
-
-
-def laugh_sound(performance: Performance, *, sample_rate: int = 44100) -> np.ndarray | None:
-    """The laugh's sound (mono float samples, t = 0 at frame 0), or ``None`` without a request."""
-    if performance.request is None:
-        return None
-    from synthesis.voice import synthesize_laugh
-
-    return synthesize_laugh(performance.request, sample_rate=sample_rate, seed=0)
+    performance = perform(request, load_model_or_default(model), sample_rate=sample_rate, seed=seed)
+    return Playable(performance.motion(), performance.voice(), sample_rate)

@@ -21,7 +21,6 @@ not to the bending chest). The arm joints ``l/r_shoulder`` are not driven (0).
 
 from __future__ import annotations
 
-import math
 from typing import Final
 
 import numpy as np
@@ -30,7 +29,7 @@ from synthesis.body.gains import DEFAULT_GAINS, PDGains, discretise
 from synthesis.body.noise import PerlinNoise1D
 from synthesis.errors import SynthesisError
 from synthesis.faps import AXES, BODY_JOINTS, body_channels
-from synthesis.model import Track
+from synthesis.model import Track, check_fps
 
 TORSO_WEIGHTS: Final[dict[str, float]] = {"vt3": 0.4, "vt6": 0.3, "vt10": 0.2, "vl2": 0.1}
 CLAVICLE_WEIGHTS: Final[dict[str, float]] = {
@@ -105,25 +104,17 @@ def _assemble(
     return rotation @ _MIXING
 
 
-def _check_fps(fps: float) -> float:
-    rate = float(fps)
-    if not math.isfinite(rate) or rate <= 0:
-        raise SynthesisError(f"fps={fps!r} must be > 0")
-    return rate
-
-
 class BodyController:
-    """The live form of :func:`torso_and_shoulders`: one head pitch in, one body frame out.
-
-    ``step`` called on ``h[0], h[1], ...`` returns exactly the rows of
-    ``torso_and_shoulders(h, fps=fps, gains=gains, seed=seed).values``.
+    """Torso and shoulders frame by frame (live) or block by block: one head pitch per frame in,
+    one body frame out. :func:`torso_and_shoulders` is this controller run over a whole laugh, so
+    the live and the offline motion are the same computation.
     """
 
     __slots__ = ("_block", "_block_start", "_frame", "_generators", "_previous", "_shoulder",
                  "_torso", "fps", "gains")  # fmt: skip
 
     def __init__(self, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0) -> None:
-        self.fps = _check_fps(fps)
+        self.fps = check_fps(fps)
         self.gains = gains
         self._generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
         self._torso = _Follower(gains.torso_kp, gains.torso_kd, self.fps)
@@ -140,24 +131,41 @@ class BodyController:
 
     def step(self, head_pitch_value: float) -> np.ndarray:
         """The body channels [shape=(36,)] for the next frame, given its head pitch (rad)."""
-        head = float(head_pitch_value)
-        if not math.isfinite(head):
-            raise SynthesisError(f"head pitch {head_pitch_value!r} at frame {self._frame}")
+        return self.steps(np.array([head_pitch_value], dtype=np.float64))[0]
+
+    def steps(self, head_pitch: np.ndarray) -> np.ndarray:
+        """The body channels [shape=(T, 36)] of the next T frames, given their head pitch."""
+        head = np.asarray(head_pitch, dtype=np.float64)
+        if head.ndim != 1 or not np.all(np.isfinite(head)):
+            bad = head.ravel()[~np.isfinite(head.ravel())][:1].tolist()
+            raise SynthesisError(
+                f"head pitch must be a finite 1-D array (shape {head.shape}, frame "
+                f"{self._frame}, {bad or 'not 1-D'})"
+            )
+        if head.size == 0:
+            return np.zeros((0, len(BODY_CHANNELS)))
+        gains = self.gains
         if self._previous is None:
-            self._torso.position = self.gains.torso_share * head
-            self._previous = head
-        speed = abs((head - self._previous) * self.fps)
-        self._previous = head
-        torso = self._torso.advance(self.gains.torso_share * head)
-        shoulder = self._shoulder.advance(self.gains.shoulder_gain * speed)
+            self._torso.position = gains.torso_share * float(head[0])
+            self._previous = float(head[0])
+        speeds = np.abs(np.diff(head, prepend=self._previous) * self.fps)
+        self._previous = float(head[-1])
+        torso = np.array([self._torso.advance(gains.torso_share * h) for h in head.tolist()])
+        shoulder = np.array(
+            [self._shoulder.advance(gains.shoulder_gain * s) for s in speeds.tolist()]
+        )
+        noise = self._noise_rows(head.size)
+        return _assemble(torso, shoulder, noise, gains)
+
+    def _noise_rows(self, count: int) -> np.ndarray:
+        """Noise of the next ``count`` frames, from a block prepared ahead for live steps."""
         offset = self._frame - self._block_start
-        if offset >= len(self._block):
+        if offset + count > len(self._block):
             self._block_start, offset = self._frame, 0
-            frames = np.arange(self._frame, self._frame + _NOISE_BLOCK)
+            frames = np.arange(self._frame, self._frame + max(count, _NOISE_BLOCK))
             self._block = _noise(self._generators, frames / self.fps, self.gains.noise_frequency)
-        self._frame += 1
-        noise = self._block[offset : offset + 1]
-        return _assemble(np.array([torso]), np.array([shoulder]), noise, self.gains)[0]
+        self._frame += count
+        return self._block[offset : offset + count]
 
 
 def torso_and_shoulders(
@@ -179,21 +187,6 @@ def torso_and_shoulders(
     Track
         ``synthesis.faps.body_channels()`` (36, rad) [shape=(T, 36)].
     """
-    rate = _check_fps(fps)
-    head = np.asarray(head_pitch, dtype=np.float64)
-    if head.ndim != 1 or not np.all(np.isfinite(head)):
-        raise SynthesisError(f"head_pitch must be a finite 1-D array, got shape {head.shape}")
-    torso_targets = gains.torso_share * head
-    speeds = np.abs(np.diff(head, prepend=head[:1]) * rate)
-    torso_follower = _Follower(
-        gains.torso_kp, gains.torso_kd, rate, float(torso_targets[0]) if head.size else 0.0
-    )
-    shoulder_follower = _Follower(gains.shoulder_kp, gains.shoulder_kd, rate)
-    torso = np.array([torso_follower.advance(u) for u in torso_targets.tolist()])
-    shoulder = np.array(
-        [shoulder_follower.advance(gains.shoulder_gain * s) for s in speeds.tolist()]
-    )
-    generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
-    noise = _noise(generators, np.arange(head.size) / rate, gains.noise_frequency)
-    values = _assemble(torso, shoulder, noise, gains)
-    return Track.from_names(rate, BODY_CHANNELS, ["rad"] * len(BODY_CHANNELS), values)
+    controller = BodyController(fps=fps, gains=gains, seed=seed)
+    values = controller.steps(head_pitch)
+    return Track.from_names(controller.fps, BODY_CHANNELS, ["rad"] * len(BODY_CHANNELS), values)

@@ -1,14 +1,21 @@
 """BVH motion capture files (Blender, MotionBuilder): the paper's upper-body joints.
 
 Hierarchy: Hips → Spine (vl2) → Spine1 (vt10) → Spine2 (vt6) → Spine3 (vt3) → Neck (vc4) →
-Head (skullbase plus the head rotation FAPs 48–50), and under Spine3 LeftCollar/RightCollar
+Head (skullbase, then the head rotation FAPs 48–50), and under Spine3 LeftCollar/RightCollar
 (sternoclavicular) → LeftShoulder/RightShoulder (acromioclavicular) → LeftArm/RightArm
 (shoulder). Offsets in centimetres; the character stands along +Y and faces +Z, so its left
-is +X. Rotations in degrees, ``Zrotation Xrotation Yrotation``:
+is +X. Rotations in degrees, ``Zrotation Xrotation Yrotation``: the local rotation is
+Rz · Rx · Ry, the order Blender's importer (``io_anim_bvh``) and bvhio compose the channels in.
+
+A joint's rotation is the agent's own, Ry(Y) · Rx(X) · Rz(Z) with
 
 - spine, neck, head, arms: X = pitch (bending forward), Y = yaw (turning left), Z = −roll;
-- collars and shoulders raise with roll and come forward with yaw, whose axes mirror between
-  the left (Z = +roll, Y = −yaw) and right side (Z = −roll, Y = +yaw).
+- collars and shoulders, which raise with roll and come forward with yaw, mirrored between the
+  left (Z = +roll, Y = −yaw) and right side (Z = −roll, Y = +yaw);
+
+re-expressed as the Z, X, Y angles that give the same rotation in the file's order (for the
+head, the skull base's rotation and then the head's). ``Frame Time`` is written with ten
+significant digits, so that Blender sets a scene rate of exactly 25, 30 or 60 frames/s.
 """
 
 from __future__ import annotations
@@ -17,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from synthesis.model import Animation
 
@@ -63,15 +71,24 @@ def _angles(animation: Animation, source: str) -> np.ndarray:
     return out
 
 
+def _source_rotation(animation: Animation, source: str, side: str) -> Rotation:
+    """The agent's rotation of one laughlab joint at every frame, in BVH axes."""
+    pitch, yaw, roll = _angles(animation, source).T
+    if side == "left":
+        z, x, y = roll, pitch, -yaw
+    else:  # the right collar's axes are the spine's; the left one mirrors them
+        z, x, y = -roll, pitch, yaw
+    return Rotation.from_euler("YXZ", np.column_stack([y, x, z]))  # Ry · Rx · Rz
+
+
 def joint_rotations(animation: Animation, joint: BvhJoint) -> np.ndarray:
     """The BVH channels (Z, X, Y rotation in degrees) of ``joint`` [shape=(T, 3)]."""
-    pyr = sum((_angles(animation, s) for s in joint.sources), np.zeros((animation.n_frames, 3)))
-    pitch, yaw, roll = np.degrees(pyr).T
-    if joint.side == "left":
-        return np.column_stack([roll, pitch, -yaw])
-    if joint.side == "right":
-        return np.column_stack([-roll, pitch, yaw])
-    return np.column_stack([-roll, pitch, yaw])
+    if animation.n_frames == 0:
+        return np.zeros((0, 3))
+    rotation = Rotation.identity(animation.n_frames)
+    for source in joint.sources:
+        rotation = rotation * _source_rotation(animation, source, joint.side)
+    return rotation.as_euler("ZXY", degrees=True)  # Rz · Rx · Ry, the channels' order
 
 
 def _hierarchy_lines(joint: BvhJoint, depth: int) -> list[str]:
@@ -111,6 +128,6 @@ def write_bvh(animation: Animation, path: Path) -> None:
     columns += [joint_rotations(animation, j) for j in depth_first()]
     motion = np.hstack(columns)
     lines = ["HIERARCHY", *_hierarchy_lines(JOINTS[0], 0), "MOTION"]
-    lines += [f"Frames: {animation.n_frames}", f"Frame Time: {1.0 / animation.fps:.6f}"]
+    lines += [f"Frames: {animation.n_frames}", f"Frame Time: {1.0 / animation.fps:.10g}"]
     lines += [" ".join(f"{v:.5f}" for v in row) for row in motion]
     path.write_text("\n".join(lines) + "\n", encoding="ascii")

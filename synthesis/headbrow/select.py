@@ -115,9 +115,23 @@ def select_segments(
         generator = np.random.default_rng(seed)
         local = [int(generator.integers(v.indices.size)) for v in views]
     indices = tuple(int(v.indices[j]) for v, j in zip(views, local, strict=True))
+    return scored_selection(library, request, indices, gamma=weight, method=method)
+
+
+def scored_selection(
+    library: SegmentLibrary,
+    request: LaughRequest,
+    indices: tuple[int, ...],
+    *,
+    gamma: float = DEFAULT_GAMMA,
+    method: str,
+) -> Selection:
+    """The :class:`Selection` of chosen library ``indices``, with their eq. 4 costs."""
+    weight = check_gamma(gamma)
+    durations = np.array([p.duration for p in request.phonemes])
     dur, cont = sequence_costs(library, indices, durations)
     return Selection(
-        indices=indices,
+        indices=tuple(int(i) for i in indices),
         cost=total_cost(dur, cont, weight),
         duration_costs=tuple(dur.tolist()),
         continuity_costs=tuple(cont.tolist()),

@@ -33,7 +33,7 @@ from synthesis.errors import SynthesisError
 from synthesis.faps import channel_unit
 from synthesis.headbrow.library import HEAD_BROW_CHANNELS, SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, Method, Selection, select_segments
-from synthesis.model import LaughRequest, Track
+from synthesis.model import LaughRequest, Track, check_fps
 
 DEFAULT_SMOOTHING_S: Final[float] = 0.12
 """Width of the linear ramps at each join: three frames at the corpus's 25 fps, short enough to
@@ -149,9 +149,7 @@ def sample_selection(
 
 
 def _checked_options(fps: float, smoothing_s: float) -> tuple[float, float]:
-    rate, window = float(fps), float(smoothing_s)
-    if not math.isfinite(rate) or rate <= 0:
-        raise SynthesisError(f"fps={fps!r} must be > 0")
+    rate, window = check_fps(fps), float(smoothing_s)
     if not math.isfinite(window) or window < 0:
         raise SynthesisError(f"smoothing_s={smoothing_s!r} must be >= 0")
     return rate, window

@@ -8,17 +8,28 @@ message rather than later with NaN motion.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS
-from synthesis.lipjaw.context import check_context, context_size
+from synthesis.lipjaw.context import ContextKind, check_context, context_size
 from synthesis.phonemes import PHONEMES
 
-if TYPE_CHECKING:
-    from synthesis.lipjaw.model import LipJawModel
+FORMAT_VERSION = 1
+"""Version of the lip/jaw section of a model file."""
+
+
+@dataclass(frozen=True, slots=True)
+class LipJawArrays:
+    """A lip/jaw model's hyperparameters and learned arrays, checked (keys without the ``_``)."""
+
+    context: ContextKind
+    ridge: float
+    prior_frames: float
+    boundary_seconds: float
+    learned: dict[str, np.ndarray]
 
 
 def _scalar(arrays: Mapping[str, np.ndarray], key: str) -> float:
@@ -50,13 +61,11 @@ def _check_names(arrays: Mapping[str, np.ndarray]) -> None:
             raise SynthesisError(f"lip/jaw {key} differ from laughlab's ({names[:3]}...)")
 
 
-def model_from_arrays(cls: type[LipJawModel], arrays: Mapping[str, np.ndarray]) -> LipJawModel:
-    """Build ``cls`` from the arrays of :meth:`LipJawModel.to_arrays`."""
-    from synthesis.lipjaw.model import FORMAT_VERSION
-
-    shapes_of = _expected_shapes(0)
-    required = [*shapes_of, "version", "context", "ridge", "prior_frames", "boundary_seconds"]
-    missing = [key for key in [*required, "phonemes", "channels"] if key not in arrays]
+def checked_arrays(arrays: Mapping[str, np.ndarray]) -> LipJawArrays:
+    """The arrays of :meth:`LipJawModel.to_arrays`, each checked for presence, shape, finiteness."""
+    required = [*_expected_shapes(0), "version", "context", "ridge", "prior_frames"]
+    missing = [key for key in [*required, "boundary_seconds", "phonemes", "channels"]
+               if key not in arrays]  # fmt: skip
     if missing:
         raise SynthesisError(f"lip/jaw model lacks arrays {missing}")
     version = _scalar(arrays, "version")
@@ -66,12 +75,7 @@ def model_from_arrays(cls: type[LipJawModel], arrays: Mapping[str, np.ndarray]) 
         )
     context = check_context(str(np.asarray(arrays["context"])))
     _check_names(arrays)
-    model = cls(
-        context=context,
-        ridge=_scalar(arrays, "ridge"),
-        prior_frames=_scalar(arrays, "prior_frames"),
-        boundary_seconds=_scalar(arrays, "boundary_seconds"),
-    )
+    learned = {}
     for key, shape in _expected_shapes(context_size(context)).items():
         value = np.asarray(arrays[key])
         if value.shape != shape or value.dtype.kind != "f":
@@ -80,7 +84,14 @@ def model_from_arrays(cls: type[LipJawModel], arrays: Mapping[str, np.ndarray]) 
             )
         if not np.isfinite(value).all():
             raise SynthesisError(f"lip/jaw array {key!r} holds non-finite values")
-        setattr(model, f"{key}_", value.astype(float).copy())
-    if (np.diagonal(model.sigma_, axis1=1, axis2=2) <= 0).any() or (model.delta_sigma_ <= 0).any():
+        learned[key] = value.astype(float).copy()
+    variances = np.diagonal(learned["sigma"], axis1=1, axis2=2)
+    if (variances <= 0).any() or (learned["delta_sigma"] <= 0).any():
         raise SynthesisError("lip/jaw model has a non-positive variance")
-    return model
+    return LipJawArrays(
+        context=context,
+        ridge=_scalar(arrays, "ridge"),
+        prior_frames=_scalar(arrays, "prior_frames"),
+        boundary_seconds=_scalar(arrays, "boundary_seconds"),
+        learned=learned,
+    )

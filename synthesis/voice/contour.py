@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from synthesis.errors import SynthesisError
-from synthesis.model import PROSODY_RATE, Phoneme, Prosody
+from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme, Prosody
 from synthesis.phonemes import VOICED
 from synthesis.voice.articulation import H_MAX_SECONDS, SILENT, is_h
 
@@ -29,13 +29,43 @@ CLASS_ENERGY = {"grunt": 0.7, "cackle": 1.1, "nasal": 0.45, "ic": 0.85}
 NOISE_ENERGY = {"ne": 0.2, "click": 0.35, "plosive": 0.3, "inhalation": 0.15, "h": 0.3}
 """Energy of unvoiced sounds relative to the bout's first call."""
 
+DEFAULT_F0_MEAN = 330.0
+"""Mean F0 (Hz) of the natural contour's bouts."""
+
+
+def with_prosody(
+    request: LaughRequest, *, seed: int = 0, f0_mean: float = DEFAULT_F0_MEAN
+) -> LaughRequest:
+    """``request`` carrying the prosody that both its lips and its voice follow.
+
+    A request with measured prosody is returned as it is; one without gets the natural
+    contour of :func:`natural_prosody` for ``seed``. This is the only place a missing contour
+    is filled in: the realizer and the voice both call it with the performance's seed, so the
+    lips can never move on one contour while the sound follows another.
+    """
+    if request.prosody is not None:
+        return request
+    prosody = request_prosody(request, seed=seed, f0_mean=f0_mean)
+    return LaughRequest(request.phonemes, prosody=prosody, intensity=request.intensity)
+
+
+def request_prosody(
+    request: LaughRequest, *, seed: int = 0, f0_mean: float = DEFAULT_F0_MEAN
+) -> Prosody:
+    """The prosody :func:`with_prosody` gives ``request``: its own, or the natural contour."""
+    if request.prosody is not None:
+        return request.prosody
+    return natural_prosody(
+        request.phonemes, intensity=request.intensity, f0_mean=f0_mean, seed=seed
+    )
+
 
 def natural_prosody(
     phonemes: Sequence[Phoneme],
     *,
     intensity: float = 0.8,
     rate: float = PROSODY_RATE,
-    f0_mean: float = 330.0,
+    f0_mean: float = DEFAULT_F0_MEAN,
     seed: int = 0,
 ) -> Prosody:
     """The pitch and energy contour a laugh would naturally have over ``phonemes``.

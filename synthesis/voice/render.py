@@ -30,7 +30,7 @@ from synthesis.voice.articulation import (
     articulation_sos,
     is_h,
 )
-from synthesis.voice.contour import natural_prosody
+from synthesis.voice.contour import DEFAULT_F0_MEAN, request_prosody
 from synthesis.voice.source import burst, glottal_source
 
 MIN_SAMPLE_RATE = 8000
@@ -66,7 +66,11 @@ class _Plan:
 
 
 def synthesize_laugh(
-    request: LaughRequest, *, sample_rate: int = 44100, seed: int = 0, f0_mean: float = 330.0
+    request: LaughRequest,
+    *,
+    sample_rate: int = 44100,
+    seed: int = 0,
+    f0_mean: float = DEFAULT_F0_MEAN,
 ) -> np.ndarray:
     """The sound of a laugh request, from laughlab's parametric laughter voice.
 
@@ -76,10 +80,10 @@ def synthesize_laugh(
     Voiced classes follow the request's pitch on its voiced frames and are whispered on its
     unvoiced ones; pitch on frames of unvoiced classes is ignored. The loudness follows the
     request's energy as frame RMS, in absolute terms (so Praat measures it back), limited only
-    to keep peaks below 0.99. Without prosody, :func:`~synthesis.voice.natural_prosody`
-    supplies pitch and energy from the request's intensity; with it, the intensity only sets
-    the voice quality (louder laughs are more pressed, softer ones breathier), since the
-    measured energy already holds the loudness.
+    to keep peaks below 0.99. Without prosody, :func:`~synthesis.voice.with_prosody` supplies
+    the natural contour of ``seed`` (the one the realizer moves the lips on for that seed);
+    with prosody, the intensity only sets the voice quality (louder laughs are more pressed,
+    softer ones breathier), since the measured energy already holds the loudness.
 
     Parameters
     ----------
@@ -102,11 +106,7 @@ def synthesize_laugh(
         For a sample rate or seed out of range, or voiced pitch outside 30..2000 Hz.
     """
     _check_options(request, sample_rate, seed)
-    prosody = request.prosody
-    if prosody is None:
-        prosody = natural_prosody(
-            request.phonemes, intensity=request.intensity, f0_mean=f0_mean, seed=int(seed)
-        )
+    prosody = request_prosody(request, seed=int(seed), f0_mean=f0_mean)
     n = round(request.duration * sample_rate)
     plan = _plan(request, n, sample_rate)
     # A stream of its own, so the voice's noise does not repeat the contour's draws.

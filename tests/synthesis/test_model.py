@@ -173,7 +173,7 @@ def test_track_and_channel_validation() -> None:
         Track.from_names(25, ["a", "a"], ["MNS", "MNS"], np.zeros((2, 2)))
     with pytest.raises(SynthesisError, match="values have 1 columns but there are 2 channels"):
         Track.from_names(25, ["a", "b"], ["MNS", "MNS"], np.zeros((2, 1)))
-    with pytest.raises(SynthesisError, match="fps=0 must be > 0"):
+    with pytest.raises(SynthesisError, match=r"fps=0 must be in 1\.\.1000"):
         Track.from_names(0, ["a"], ["MNS"], np.zeros((2, 1)))
     with pytest.raises(SynthesisError, match="values must be finite"):
         Track.from_names(25, ["a"], ["MNS"], np.array([[np.nan]]))

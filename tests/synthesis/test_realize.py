@@ -11,14 +11,21 @@ import numpy as np
 import pytest
 
 from synthesis import Animation, LaughRequest, Phoneme, SynthesisError
+from synthesis.bundle import LaughModel, default_model
 from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS, LIP_JAW_CHANNELS, body_channels
 from synthesis.io import read_request
-from synthesis.realize import Selection, realize, realize_with_report, with_prosody
+from synthesis.realize import SelectionMethod, realize, realize_with_report
 from synthesis.resources import ASSETS
 from synthesis.stream import LaughStream
+from synthesis.voice import with_prosody
 
 LAUGHLAB = str(Path(sys.executable).parent / "laughlab")
 DEMO = ASSETS / "laughs" / "demo-laugh.json"
+
+
+@pytest.fixture(scope="module")
+def model() -> LaughModel:
+    return default_model()
 
 
 @pytest.fixture(scope="module")
@@ -28,9 +35,9 @@ def laugh() -> LaughRequest:
 
 @pytest.mark.parametrize("fps", [10.0, 25.0, 60.0, 120.0])
 def test_every_channel_is_finite_with_the_right_frame_count(
-    laugh: LaughRequest, fps: float
+    model: LaughModel, laugh: LaughRequest, fps: float
 ) -> None:
-    animation = realize(laugh, fps=fps)
+    animation = realize(laugh, model, fps=fps)
     assert animation.n_frames == round(laugh.duration * fps)
     assert np.isfinite(animation.values).all()
     for name in (*LIP_JAW_CHANNELS, *EYEBROW_CHANNELS, *HEAD_CHANNELS, *body_channels()):
@@ -39,8 +46,8 @@ def test_every_channel_is_finite_with_the_right_frame_count(
         assert name in animation.names
 
 
-def test_the_jaw_opens_on_calls_and_the_face_laughs(laugh: LaughRequest) -> None:
-    animation = realize(laugh, fps=100.0)
+def test_the_jaw_opens_on_calls_and_the_face_laughs(model: LaughModel, laugh: LaughRequest) -> None:
+    animation = realize(laugh, model, fps=100.0)
     times = np.arange(animation.n_frames) / 100.0
     bounds = laugh.boundaries
     labels = np.array(laugh.labels)[np.searchsorted(bounds, times, side="right") - 1]
@@ -51,10 +58,12 @@ def test_the_jaw_opens_on_calls_and_the_face_laughs(laugh: LaughRequest) -> None
     assert cheek[0] < 20
 
 
-def test_intensity_brings_the_frown_and_closes_the_eyes(laugh: LaughRequest) -> None:
+def test_intensity_brings_the_frown_and_closes_the_eyes(
+    model: LaughModel, laugh: LaughRequest
+) -> None:
     def at(intensity: float) -> Animation:
         request = LaughRequest(laugh.phonemes, prosody=laugh.prosody, intensity=intensity)
-        return realize(request, idle=False)
+        return realize(request, model, idle=False)
 
     mild, strong = at(0.3), at(1.0)
     middle = mild.n_frames // 2
@@ -63,33 +72,35 @@ def test_intensity_brings_the_frown_and_closes_the_eyes(laugh: LaughRequest) -> 
     assert strong.column("lift_l_cheek")[middle] > 2 * mild.column("lift_l_cheek")[middle]
 
 
-def test_torso_follows_the_head_never_against_it(laugh: LaughRequest) -> None:
-    animation = realize(laugh, fps=50.0, idle=False)
+def test_torso_follows_the_head_never_against_it(model: LaughModel, laugh: LaughRequest) -> None:
+    animation = realize(laugh, model, fps=50.0, idle=False)
     head = animation.column("head_pitch")
     torso = animation.column("vt3.pitch")
     assert np.corrcoef(head, torso)[0, 1] > 0.5
 
 
-def test_viterbi_cost_is_at_most_greedy(laugh: LaughRequest) -> None:
-    _, exact = realize_with_report(laugh, selection="viterbi")
-    _, greedy = realize_with_report(laugh, selection="greedy")
+def test_viterbi_cost_is_at_most_greedy(model: LaughModel, laugh: LaughRequest) -> None:
+    _, exact = realize_with_report(laugh, model, selection="viterbi")
+    _, greedy = realize_with_report(laugh, model, selection="greedy")
     assert exact.cost <= greedy.cost + 1e-9
     assert exact.frames == greedy.frames
 
 
-def test_mlpg_smoother_gives_a_smooth_close_trajectory(laugh: LaughRequest) -> None:
-    plain = realize(laugh, fps=100.0, idle=False).column("open_jaw")
-    smooth = realize(laugh, fps=100.0, idle=False, smoother="mlpg").column("open_jaw")
+def test_mlpg_smoother_gives_a_smooth_close_trajectory(
+    model: LaughModel, laugh: LaughRequest
+) -> None:
+    plain = realize(laugh, model, fps=100.0, idle=False).column("open_jaw")
+    smooth = realize(laugh, model, fps=100.0, idle=False, smoother="mlpg").column("open_jaw")
     assert np.abs(np.diff(smooth, 2)).mean() < np.abs(np.diff(plain, 2)).mean()
     assert np.sqrt(np.mean((smooth - plain) ** 2)) < 0.25 * plain.std()
 
 
 @pytest.mark.parametrize(("fps", "selection"), [(25.0, "viterbi"), (60.0, "greedy")])
 def test_stream_matches_the_offline_animation(
-    laugh: LaughRequest, fps: float, selection: Selection
+    model: LaughModel, laugh: LaughRequest, fps: float, selection: SelectionMethod
 ) -> None:
-    offline = realize(laugh, fps=fps, seed=4, selection=selection)
-    stream = LaughStream(laugh, fps=fps, seed=4, selection=selection)
+    offline = realize(laugh, model, fps=fps, seed=4, selection=selection)
+    stream = LaughStream(laugh, model, fps=fps, seed=4, selection=selection)
     assert stream.names == offline.names
     rows = [stream.next_frame() for _ in range(10)]
     rows.extend(stream.frames_until(1e9))
@@ -99,25 +110,25 @@ def test_stream_matches_the_offline_animation(
         stream.next_frame()
 
 
-def test_frames_until_follows_the_clock(laugh: LaughRequest) -> None:
-    stream = LaughStream(laugh, fps=25.0)
+def test_frames_until_follows_the_clock(model: LaughModel, laugh: LaughRequest) -> None:
+    stream = LaughStream(laugh, model, fps=25.0)
     assert stream.frames_until(0.0).shape[0] == 1
     assert stream.frames_until(0.5).shape[0] == 12  # frames 1..12 (t = 0.04 .. 0.48)
     assert stream.frames_until(0.5).shape[0] == 0
 
 
-def test_a_one_phoneme_request_and_an_unseen_class_work() -> None:
+def test_a_one_phoneme_request_and_an_unseen_class_work(model: LaughModel) -> None:
     for label in ("vowel", "silence", "glotstop"):
-        animation = realize(LaughRequest((Phoneme(label, 0.5),), intensity=0.5))
+        animation = realize(LaughRequest((Phoneme(label, 0.5),), intensity=0.5), model)
         assert animation.n_frames == 12
         assert np.isfinite(animation.values).all()
 
 
-def test_bad_options_are_refused(laugh: LaughRequest) -> None:
+def test_bad_options_are_refused(model: LaughModel, laugh: LaughRequest) -> None:
     with pytest.raises(SynthesisError, match="selection='best'"):
-        realize(laugh, selection="best")  # type: ignore[arg-type]
+        realize(laugh, model, selection="best")  # type: ignore[arg-type]
     with pytest.raises(SynthesisError, match="fps=0"):
-        realize(laugh, fps=0.0)
+        realize(laugh, model, fps=0.0)
 
 
 @pytest.mark.parametrize("suffix", [".json", ".npz", ".fap", ".bap", ".bvh", ".csv"])
