@@ -21,6 +21,7 @@ not to the bending chest). The arm joints ``l/r_shoulder`` are not driven (0).
 
 from __future__ import annotations
 
+import math
 from typing import Final
 
 import numpy as np
@@ -136,24 +137,25 @@ class BodyController:
     def steps(self, head_pitch: np.ndarray) -> np.ndarray:
         """The body channels [shape=(T, 36)] of the next T frames, given their head pitch."""
         head = np.asarray(head_pitch, dtype=np.float64)
-        if head.ndim != 1 or not np.all(np.isfinite(head)):
-            bad = head.ravel()[~np.isfinite(head.ravel())][:1].tolist()
-            raise SynthesisError(
-                f"head pitch must be a finite 1-D array (shape {head.shape}, frame "
-                f"{self._frame}, {bad or 'not 1-D'})"
-            )
+        if head.ndim != 1:
+            raise SynthesisError(f"head pitch must be a 1-D array, got shape {head.shape}")
         if head.size == 0:
             return np.zeros((0, len(BODY_CHANNELS)))
         gains = self.gains
+        values = head.tolist()
         if self._previous is None:
-            self._torso.position = gains.torso_share * float(head[0])
-            self._previous = float(head[0])
-        speeds = np.abs(np.diff(head, prepend=self._previous) * self.fps)
-        self._previous = float(head[-1])
-        torso = np.array([self._torso.advance(gains.torso_share * h) for h in head.tolist()])
-        shoulder = np.array(
-            [self._shoulder.advance(gains.shoulder_gain * s) for s in speeds.tolist()]
-        )
+            self._torso.position = gains.torso_share * values[0]
+            self._previous = values[0]
+        torso, shoulder = np.empty(head.size), np.empty(head.size)
+        previous = self._previous
+        for i, value in enumerate(values):
+            if not math.isfinite(value):
+                raise SynthesisError(f"head pitch {value!r} at frame {self._frame + i}")
+            speed = abs((value - previous) * self.fps)
+            previous = value
+            torso[i] = self._torso.advance(gains.torso_share * value)
+            shoulder[i] = self._shoulder.advance(gains.shoulder_gain * speed)
+        self._previous = previous
         noise = self._noise_rows(head.size)
         return _assemble(torso, shoulder, noise, gains)
 
