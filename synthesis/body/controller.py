@@ -138,7 +138,7 @@ class BodyController:
         """The body channels [shape=(T, 36)] of the next T frames, given their head pitch."""
         head = np.asarray(head_pitch, dtype=np.float64)
         if head.ndim != 1:
-            raise SynthesisError(f"head pitch must be a 1-D array, got shape {head.shape}")
+            raise SynthesisError(f"head pitch must be a finite 1-D array, got shape {head.shape}")
         if head.size == 0:
             return np.zeros((0, len(BODY_CHANNELS)))
         gains = self.gains
@@ -150,7 +150,9 @@ class BodyController:
         previous = self._previous
         for i, value in enumerate(values):
             if not math.isfinite(value):
-                raise SynthesisError(f"head pitch {value!r} at frame {self._frame + i}")
+                raise SynthesisError(
+                    f"head pitch must be a finite 1-D array ({value!r} at frame {self._frame + i})"
+                )
             speed = abs((value - previous) * self.fps)
             previous = value
             torso[i] = self._torso.advance(gains.torso_share * value)
