@@ -18,13 +18,13 @@ speech
 audio_io
     ``AudioInput``, ``AudioOutput``, ``open_microphone``, ``find_device``: sound devices.
 storage
-    ``StudyDatabase``, ``open_participant``, ``read_responses``: the study's SQLite file.
+    ``StudyDatabase``, ``open_participant``, ``response_rows``: the study's SQLite file.
 simulate
     ``simulate_study``, ``simulate_session``, ``tell_riddle``: scripted participants.
 response_model
     ``ResponseModel``, ``Rater``: how scripted participants answer.
-loopback, null_sink
-    End-to-end latency through a private PulseAudio null sink.
+loopback
+    End-to-end latency through a sound server (a PulseAudio null sink on test machines).
 errors
     ``ExperimentError``: the package's one error type for bad input.
 """

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 from collections.abc import Iterator
+from contextlib import ExitStack
 
 import numpy as np
 import pytest
@@ -18,21 +19,22 @@ def rng() -> np.random.Generator:
 def null_sink() -> Iterator[None]:
     """A private PulseAudio server with a null sink (its monitor is the default source).
 
+    The test process's environment points at it for the rest of the session (restored after).
     PortAudio lists devices when it starts, so sounddevice is re-initialised once the server
     is up (and again after it is gone).
     """
+    from app.benchmarks.null_sink import private_null_sink
+    from app.errors import CommandError
     from experiment.audio_io import refresh_devices
-    from experiment.errors import ExperimentError
-    from experiment.null_sink import NullSink
 
-    sink = NullSink()
-    try:
-        sink.start()
-    except (ExperimentError, OSError, subprocess.SubprocessError) as error:
-        pytest.skip(f"no PulseAudio null sink here: {error}")
-    try:
+    with ExitStack() as stack:
+        stack.callback(refresh_devices)  # runs last: the server gone, the environment restored
+        try:
+            environment = stack.enter_context(private_null_sink())
+        except (CommandError, OSError, subprocess.SubprocessError) as error:
+            pytest.skip(f"no PulseAudio null sink here: {error}")
+        patch = stack.enter_context(pytest.MonkeyPatch.context())
+        for name, value in environment.items():
+            patch.setenv(name, value)
         refresh_devices()
         yield
-    finally:
-        sink.stop()
-        refresh_devices()

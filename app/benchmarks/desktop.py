@@ -54,12 +54,17 @@ def _measure(frames: int) -> float:
     return 1.0 / float(np.median(durations))
 
 
-def _measure_apart(frames: int) -> float:
-    """:func:`_measure` in a child process: Mesa refuses a GLX window in a process that has
-    already made an EGL context (the offscreen benchmarks run before this one)."""
+def _measure_apart(frames: int, display: str) -> float:
+    """:func:`_measure` in a child process on ``display``: Mesa refuses a GLX window in a
+    process that has already made an EGL context (the offscreen benchmarks run before this)."""
     code = f"from app.benchmarks.desktop import _measure; print(_measure({int(frames)}))"
     done = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=600, check=False
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+        env={**os.environ, "DISPLAY": display},
     )
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["no output"])[-1]
@@ -68,19 +73,12 @@ def _measure_apart(frames: int) -> float:
 
 
 def run(quick: bool) -> dict[str, float]:
+    from app.benchmarks.display import virtual_display
     from app.errors import CommandError
-    from app.render.xvfb import virtual_display
 
-    previous = os.environ.get("DISPLAY")
     try:
         with virtual_display() as display:
-            os.environ["DISPLAY"] = display
-            return {"window_fps": _measure_apart(120 if quick else 600)}
+            return {"window_fps": _measure_apart(120 if quick else 600, display)}
     except (CommandError, RuntimeError, subprocess.SubprocessError) as error:
         print(f"bench: window_fps not measured: {error}", file=sys.stderr)
         return {}
-    finally:
-        if previous is None:
-            os.environ.pop("DISPLAY", None)
-        else:
-            os.environ["DISPLAY"] = previous

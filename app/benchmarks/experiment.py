@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import os
 import statistics
 import subprocess
 import sys
@@ -85,30 +86,38 @@ def _listener_figures(quick: bool) -> dict[str, float]:
 
 
 def _reaction_figure(quick: bool) -> dict[str, float]:
-    from experiment.errors import ExperimentError
-    from experiment.null_sink import NullSink
+    """``reaction_latency_ms`` measured in a child process that uses the private null sink."""
+    from app.benchmarks.null_sink import private_null_sink
+    from app.errors import CommandError
 
+    runs = 2 if quick else 5
+    code = f"from app.benchmarks.experiment import _through_sink; print(_through_sink({runs}))"
     try:
-        sink = NullSink().start()
-    except (ExperimentError, OSError, subprocess.SubprocessError) as error:
+        with private_null_sink() as environment:
+            done = subprocess.run(
+                [sys.executable, "-c", code],
+                stdout=subprocess.PIPE,
+                text=True,
+                timeout=600,
+                check=True,
+                env={**os.environ, **environment},
+            )
+    except (CommandError, OSError, subprocess.SubprocessError) as error:
         print(f"bench: reaction_latency_ms not measured: {error}", file=sys.stderr)
         return {}
-    try:
-        return {"reaction_latency_ms": _through_sink(2 if quick else 5)}
-    finally:
-        sink.stop()
+    return {"reaction_latency_ms": float(done.stdout.split()[-1])}
 
 
 def _through_sink(runs: int) -> float:
+    """The median reaction latency (ms) over ``runs`` tellings, in a process whose environment
+    points at a running null sink."""
     from scipy.signal import resample_poly
 
-    from experiment.audio_io import refresh_devices
     from experiment.loopback import run_loopback
     from synthesis.io import read_request
     from synthesis.resources import ASSETS
     from synthesis.voice import synthesize_laugh
 
-    refresh_devices()
     tellings, config = _tellings(runs)
     laugh = synthesize_laugh(
         read_request(ASSETS / "laughs" / "reaction-short.json"), sample_rate=48000

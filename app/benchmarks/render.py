@@ -87,8 +87,8 @@ def _frame_times(repeats: int) -> np.ndarray:
 
 
 def _window_fps(frames: int) -> float:
+    from app.benchmarks.display import virtual_display
     from app.errors import CommandError
-    from app.render.xvfb import virtual_display
 
     try:
         with virtual_display() as display:

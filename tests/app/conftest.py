@@ -12,8 +12,8 @@ import pytest
 @pytest.fixture(scope="session")
 def xvfb_display() -> Iterator[str]:
     """A running ``Xvfb :N -screen 0 1280x720x24 +extension GLX``; yields ``":N"``."""
+    from app.benchmarks.display import virtual_display
     from app.errors import CommandError
-    from app.render.xvfb import virtual_display
 
     with ExitStack() as stack:
         try:

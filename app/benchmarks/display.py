@@ -1,4 +1,8 @@
-"""A private virtual X display (Xvfb) for window benchmarks and tests on machines without one."""
+"""A private virtual X display (Xvfb) for the window benchmarks on machines without one.
+
+The tests' ``display`` fixture starts one too. Nothing here sets ``DISPLAY``: the caller hands
+the display's name to the child process or the test that draws on it.
+"""
 
 from __future__ import annotations
 
