@@ -169,3 +169,20 @@ def test_synth_bad_options_are_one_line(tmp_path: Path, args: list[str]) -> None
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1
     assert lines[0].startswith("laughlab: error: ")
+
+
+@pytest.mark.parametrize("duration", [0.04, 0.1, 0.14])
+def test_laughs_shorter_than_the_face_envelope_kernel_work(
+    model: LaughModel, duration: float, tmp_path: Path
+) -> None:
+    request = LaughRequest((Phoneme("a", duration),), intensity=0.8)
+    animation = realize(request, model, fps=25.0)
+    assert animation.n_frames == round(duration * 25.0)
+    assert np.isfinite(animation.values).all()
+    laugh = tmp_path / "short.json"
+    laugh.write_text(json.dumps({"phonemes": [{"label": "a", "duration": duration}]}))
+    out = tmp_path / "short.npz"
+    done = subprocess.run(
+        [LAUGHLAB, "synth", str(laugh), "--out", str(out)], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
