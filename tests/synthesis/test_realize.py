@@ -183,6 +183,9 @@ def test_laughs_shorter_than_the_face_envelope_kernel_work(
     laugh.write_text(json.dumps({"phonemes": [{"label": "a", "duration": duration}]}))
     out = tmp_path / "short.npz"
     done = subprocess.run(
-        [LAUGHLAB, "synth", str(laugh), "--out", str(out)], capture_output=True, text=True
+        [LAUGHLAB, "synth", str(laugh), "--out", str(out)],
+        check=False,
+        capture_output=True,
+        text=True,
     )
     assert done.returncode == 0, done.stderr
