@@ -2,25 +2,21 @@
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from experiment.config import Riddle, StudyConfig
 from experiment.design import Condition, Expression, Role, expression_of, role_of
-from experiment.errors import ExperimentError
+from experiment.ids import PARTICIPANT_ID, check_participant_id, shown
 from experiment.orders import order_number_for, riddle_indices_for
 
-PARTICIPANT_ID = re.compile(r"[A-Za-z0-9_-]{1,32}")
-"""Participant IDs: letters, digits, ``-`` and ``_``, at most 32 characters."""
-
-
-def check_participant_id(participant: str) -> str:
-    """Return ``participant`` if it is a valid ID, else raise :class:`ExperimentError`."""
-    if not isinstance(participant, str) or not PARTICIPANT_ID.fullmatch(participant):
-        raise ExperimentError(
-            f"participant ID must be 1 to 32 letters, digits, '-' or '_' ({participant!r})"
-        )
-    return participant
+__all__ = [
+    "PARTICIPANT_ID",
+    "Plan",
+    "Trial",
+    "check_participant_id",
+    "make_plan",
+    "shown",
+]
 
 
 @dataclass(frozen=True, slots=True)

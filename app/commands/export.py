@@ -21,10 +21,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from experiment.storage import read_responses, write_responses_csv
+    from experiment.storage import response_rows, write_responses_csv
 
-    rows = read_responses(args.db)
-    write_responses_csv(rows, args.out)
+    rows = response_rows(args.db)
+    write_responses_csv(rows, args.out, database=args.db)
     participants = len({row[0] for row in rows})
     print(f"wrote {args.out} ({len(rows)} answers of {participants} participants)")
     return 0

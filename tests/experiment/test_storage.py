@@ -15,7 +15,7 @@ from experiment.storage import (
     TIDY_COLUMNS,
     StudyDatabase,
     open_participant,
-    read_responses,
+    response_rows,
     write_responses_csv,
 )
 
@@ -44,12 +44,14 @@ def test_durability_settings_and_owner_only_file(tmp_path: Path, french: StudyCo
         assert {f.name for f in tmp_path.iterdir()} >= {"study.db", "study.db-wal"}
 
 
-def test_an_existing_file_is_made_private(tmp_path: Path, french: StudyConfig) -> None:
+def test_an_existing_file_keeps_the_experimenter_s_permissions(
+    tmp_path: Path, french: StudyConfig
+) -> None:
     path = tmp_path / "study.db"
-    path.touch(mode=0o644)
-    path.chmod(0o644)
     StudyDatabase(path, study=french.name).close()
-    assert stat.S_IMODE(path.stat().st_mode) == 0o600
+    path.chmod(0o660)  # shared with the lab's group on purpose
+    StudyDatabase(path, study=french.name).close()
+    assert stat.S_IMODE(path.stat().st_mode) == 0o660
 
 
 def test_every_answer_is_committed_at_once(tmp_path: Path, french: StudyConfig) -> None:
@@ -112,8 +114,15 @@ def test_resume_keeps_the_order_and_starts_at_the_first_unanswered_trial(
         assert start == 3
         assert again.conditions == plan.conditions
         assert again.number == 2
-        db.save_answer(session, "P02", partial, item="funny", rating=5, rt_s=1.0)  # replaces
+        assert db.answer_count() == 36 + 18  # the partial trial's answer is set aside
+        redone = db.connection.execute("SELECT item, rating FROM answers_redone").fetchall()
+        assert redone == [("funny", 3)]
+        resumed = db.start_session("P02", kind="test", start_position=start)
+        db.save_answer(resumed, "P02", partial, item="funny", rating=5, rt_s=1.0)
+        db.save_answer(resumed, "P02", partial, item="funny", rating=4, rt_s=1.0)  # replaces
         assert db.answer_count() == 36 + 18 + 1
+        with pytest.raises(ExperimentError, match="not participant 'P02''s current session"):
+            db.save_answer(session, "P02", partial, item="warm", rating=5, rt_s=1.0)
 
 
 def test_a_finished_participant_is_refused_unless_redone(
@@ -145,7 +154,7 @@ def test_corrupted_database(tmp_path: Path, french: StudyConfig) -> None:
     with pytest.raises(ExperimentError, match=r"study.db: not a readable study database"):
         StudyDatabase(path, study=french.name)
     with pytest.raises(ExperimentError, match="not a readable study database"):
-        read_responses(path)
+        response_rows(path)
 
 
 def test_truncated_database(tmp_path: Path, french: StudyConfig) -> None:
@@ -181,7 +190,7 @@ def test_other_databases_are_refused(tmp_path: Path, french: StudyConfig) -> Non
     with pytest.raises(ExperimentError, match="not a laughlab study database"):
         StudyDatabase(foreign, study=french.name)
     with pytest.raises(ExperimentError, match="not a laughlab study database"):
-        read_responses(foreign)
+        response_rows(foreign)
     ours = tmp_path / "ours.db"
     StudyDatabase(ours, study="riddles-en").close()
     with pytest.raises(ExperimentError, match="belongs to study 'riddles-en', not 'riddles-fr'"):
@@ -195,7 +204,7 @@ def test_csv_export(tmp_path: Path, french: StudyConfig) -> None:
     with StudyDatabase(path, study=french.name) as db:
         answer_trials(db, french, "P01", 4)
     out = tmp_path / "responses.csv"
-    write_responses_csv(read_responses(path), out)
+    write_responses_csv(response_rows(path), out)
     lines = out.read_text(encoding="utf-8").splitlines()
     assert lines[0] == ",".join(TIDY_COLUMNS)
     assert len(lines) == 37

@@ -1,0 +1,322 @@
+"""A study never loses or mixes answers (issue 15): real SQLite, real processes, a real second
+writer. Each test names the case of the issue it covers (``case01`` …)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from experiment.config import StudyConfig
+from experiment.design import ITEMS
+from experiment.errors import ExperimentError
+from experiment.speech import SpeechCache
+from experiment.storage import StudyDatabase, open_participant
+
+Cli = Callable[..., subprocess.CompletedProcess[str]]
+PYTHON = sys.executable
+
+
+def one_error_line(result: subprocess.CompletedProcess[str]) -> str:
+    """The single ``laughlab: error: ...`` line of a refused command (exit status 2)."""
+    assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("laughlab: error: "), result.stderr
+    return lines[0]
+
+
+def answer_all(db: StudyDatabase, config: StudyConfig, participant: str, trials: int = 4) -> None:
+    plan, start = open_participant(db, config, participant)
+    session = db.start_session(participant, kind="test", start_position=start)
+    for trial in plan.trials[start - 1 : start - 1 + trials]:
+        for index, item in enumerate(ITEMS):
+            db.save_answer(session, participant, trial, item=item, rating=1 + index % 5, rt_s=1.0)
+        db.finish_trial(participant, trial.position)
+    db.finish_session(session, participant, completed=db.resume_position(participant) == 5)
+
+
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def read(path: Path, query: str, parameters: tuple[object, ...] = ()) -> list[tuple[object, ...]]:
+    """Rows of ``query``, read by a separate read-only connection."""
+    connection = sqlite3.connect(f"{path.absolute().as_uri()}?mode=ro", uri=True, timeout=10)
+    try:
+        return connection.execute(query, parameters).fetchall()
+    except sqlite3.OperationalError:  # not created yet
+        return []
+    finally:
+        connection.close()
+
+
+def simulate_command(
+    script: Path, config: Path, db: Path, cache: SpeechCache, participants: int, *extra: str
+) -> list[str]:
+    return [
+        str(script), "simulate", "--config", str(config), "--participants", str(participants),
+        "--db", str(db), "--cache", str(cache.folder), *extra,
+    ]  # fmt: skip
+
+
+# --- case 1: export never overwrites the study database -------------------------------------
+
+
+def test_case01_export_refuses_to_overwrite_the_study_database(
+    tmp_path: Path, french: StudyConfig, cli: Cli
+) -> None:
+    db = tmp_path / "study.db"
+    with StudyDatabase(db, study=french.name) as opened:
+        answer_all(opened, french, "P01")
+    before = digest(db)
+    other = tmp_path / "other.db"
+    with StudyDatabase(other, study="another") as opened:
+        pass
+    link = tmp_path / "link.csv"
+    link.symlink_to(db)
+    for out in (db, tmp_path / "study.db-wal", link, other):
+        line = one_error_line(cli("export", db, "--out", out))
+        assert "replace" in line, line
+    assert digest(db) == before
+    assert len(read(db, "SELECT * FROM answers")) == 36
+    assert read(other, "SELECT value FROM meta WHERE key = 'study'") == [("another",)]
+
+
+# --- case 2: one participant, one session at a time -------------------------------------------
+
+
+def test_case02_two_simulations_of_one_participant_one_is_refused_and_nothing_mixes(
+    *, tmp_path: Path, studies: Path, speech_cache: SpeechCache, laughlab_script: Path
+) -> None:
+    db, config = tmp_path / "study.db", studies / "riddles-fr.toml"
+    command = simulate_command(laughlab_script, config, db, speech_cache, 1, "--realtime")
+    first, second = (
+        subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for _ in range(2)
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while first.poll() is None and second.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        refused, running = (first, second) if first.poll() is not None else (second, first)
+        assert refused.poll() is not None, "neither session was refused"
+        stdout, stderr = refused.communicate(timeout=10)
+        result = subprocess.CompletedProcess(command, refused.returncode, stdout, stderr)
+        line = one_error_line(result)
+        assert "'sim-001' is in a session right now" in line, line
+        assert f"process {running.pid} on this computer" in line, line
+        assert running.poll() is None  # the first session goes on
+        sessions = read(db, "SELECT id FROM sessions")
+        assert len(sessions) == 1  # the refused one wrote no session
+    finally:
+        for process in (first, second):
+            if process.poll() is None:
+                process.send_signal(signal.SIGKILL)
+            process.wait(timeout=10)
+    # The killed session's lease is taken over by the resume, which completes the participant.
+    resume = subprocess.run(
+        simulate_command(laughlab_script, config, db, speech_cache, 1),
+        capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert resume.returncode == 0, resume.stderr
+    rows = read(db, "SELECT position, item, session FROM answers")
+    assert len(rows) == 36
+    for position in range(1, 5):  # each trial's answers come from one session
+        assert len({session for p, _, session in rows if p == position}) == 1
+    assert read(db, "SELECT COUNT(*) FROM leases") == [(0,)]
+
+
+def test_case02_the_lease_at_storage_level(tmp_path: Path, french: StudyConfig) -> None:
+    path = tmp_path / "study.db"
+    first, second = (StudyDatabase(path, study=french.name) for _ in range(2))
+    plan, start = open_participant(first, french, "P01")
+    session = first.start_session("P01", kind="test", start_position=start)
+    with pytest.raises(ExperimentError, match="'P01' is in a session right now"):
+        open_participant(second, french, "P01")
+    with pytest.raises(ExperimentError, match="no longer holds participant 'P01'"):
+        second.save_answer(session, "P01", plan.trials[0], item="warm", rating=5, rt_s=1.0)
+    open_participant(second, french, "P02")  # another participant meanwhile: fine
+    first.save_answer(session, "P01", plan.trials[0], item="warm", rating=2, rt_s=1.0)
+    first.close()  # gives the lease back
+    again, start = open_participant(second, french, "P01")
+    assert (again.conditions, start) == (plan.conditions, 1)
+    second.close()
+    # A crashed holder (killed: its process is gone, its lease row stays) is taken over.
+    crash = textwrap.dedent(
+        """
+        import os, sys
+        from experiment.config import load_config
+        from experiment.storage import StudyDatabase, open_participant
+        config = load_config(sys.argv[1])
+        open_participant(StudyDatabase(sys.argv[2], study=config.name), config, "P01")
+        os._exit(0)
+        """
+    )
+    subprocess.run([PYTHON, "-c", crash, str(french.path), str(path)], check=True)
+    assert [row[0] for row in read(path, "SELECT participant FROM leases")] == ["P01"]
+    with StudyDatabase(path, study=french.name) as third:
+        open_participant(third, french, "P01")
+
+
+# --- case 3: another program holding the lock does not end a session --------------------------
+
+HOLDER = textwrap.dedent(
+    """
+    import sqlite3, sys, time
+    path, threshold, hold = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+    uri = "file:" + path + "?mode=ro"
+    while True:
+        try:
+            reader = sqlite3.connect(uri, uri=True)
+            count = reader.execute("SELECT COUNT(*) FROM answers").fetchone()[0]
+            reader.close()
+        except sqlite3.OperationalError:
+            count = 0
+        if count >= threshold:
+            break
+        time.sleep(0.005)
+    holder = sqlite3.connect(path, isolation_level=None, timeout=30)
+    holder.execute("BEGIN IMMEDIATE")
+    locked = holder.execute("SELECT COUNT(*) FROM answers").fetchone()[0]
+    print(locked, flush=True)
+    time.sleep(hold)
+    after = holder.execute("SELECT COUNT(*) FROM answers").fetchone()[0]
+    holder.execute("COMMIT")
+    print(after, flush=True)
+    """
+)
+
+
+def test_case03_a_second_writer_holding_the_lock_mid_session_loses_nothing(
+    *, tmp_path: Path, studies: Path, speech_cache: SpeechCache, laughlab_script: Path
+) -> None:
+    db, config = tmp_path / "study.db", studies / "riddles-fr.toml"
+    holder = subprocess.Popen(
+        [PYTHON, "-c", HOLDER, str(db), "20", "3.5"], stdout=subprocess.PIPE, text=True
+    )
+    simulate = subprocess.run(
+        simulate_command(laughlab_script, config, db, speech_cache, 3),
+        capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    output, _ = holder.communicate(timeout=60)
+    assert holder.returncode == 0
+    assert simulate.returncode == 0, simulate.stderr
+    locked, after = (int(v) for v in output.split())
+    assert 20 <= locked == after < 3 * 36  # the lock was held mid-run, for 3.5 s
+    assert len(read(db, "SELECT * FROM answers")) == 3 * 36
+    assert read(db, "SELECT COUNT(*) FROM participants WHERE finished_at IS NOT NULL") == [(3,)]
+
+
+def test_case03_a_lock_held_too_long_is_one_clear_error(
+    tmp_path: Path, french: StudyConfig
+) -> None:
+    path = tmp_path / "study.db"
+    db = StudyDatabase(path, study=french.name, timeout_s=0.5)
+    plan, start = open_participant(db, french, "P01")
+    session = db.start_session("P01", kind="test", start_position=start)
+    holder = sqlite3.connect(path, isolation_level=None)
+    holder.execute("BEGIN IMMEDIATE")
+    try:
+        with pytest.raises(ExperimentError, match=r"stayed locked by another program for 0.5 s"):
+            db.save_answer(session, "P01", plan.trials[0], item="warm", rating=5, rt_s=1.0)
+    finally:
+        holder.execute("ROLLBACK")
+        holder.close()
+    db.save_answer(session, "P01", plan.trials[0], item="warm", rating=5, rt_s=1.0)
+    assert db.answer_count() == 1
+    db.close()
+
+
+# --- case 12: participant numbers are unique, even when registered at once ----------------------
+
+REGISTER = textwrap.dedent(
+    """
+    import sys, time
+    from experiment.config import load_config
+    from experiment.storage import StudyDatabase, open_participant
+    config, path, participant = load_config(sys.argv[1]), sys.argv[2], sys.argv[3]
+    at = float(sys.argv[4])
+    db = StudyDatabase(path, study=config.name)
+    time.sleep(max(0.0, at - time.time()))
+    plan, _ = open_participant(db, config, participant)
+    print(plan.number, plan.order)
+    db.close()
+    """
+)
+
+
+def test_case12_participants_registered_at_once_get_distinct_numbers_and_orders(
+    tmp_path: Path, studies: Path, french: StudyConfig
+) -> None:
+    path = tmp_path / "study.db"
+    StudyDatabase(path, study=french.name).close()
+    start_at = time.time() + 2.0
+    processes = [
+        subprocess.Popen(
+            [
+                PYTHON,
+                "-c",
+                REGISTER,
+                str(studies / "riddles-fr.toml"),
+                str(path),
+                f"P{k}",
+                str(start_at),
+            ],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        for k in range(1, 7)
+    ]
+    outputs = [process.communicate(timeout=60)[0] for process in processes]
+    assert all(process.returncode == 0 for process in processes)
+    numbers = sorted(int(output.split()[0]) for output in outputs)
+    assert numbers == [1, 2, 3, 4, 5, 6]
+    stored = read(path, "SELECT number, order_number FROM participants ORDER BY number")
+    assert stored == [(n, n) for n in range(1, 7)]
+    connection = sqlite3.connect(path)
+    with pytest.raises(sqlite3.IntegrityError, match="UNIQUE"):
+        connection.execute("INSERT INTO participants VALUES ('P9', 1, 1, 'now', NULL)")
+    connection.close()
+
+
+def test_case12_an_old_database_with_a_shared_number_is_one_clear_error(
+    tmp_path: Path, french: StudyConfig
+) -> None:
+    path = tmp_path / "study.db"
+    with StudyDatabase(path, study=french.name) as db:
+        open_participant(db, french, "P01")
+    connection = sqlite3.connect(path)  # as laughlab 0.1 left it: no UNIQUE, two number 1
+    connection.execute("DROP INDEX participants_number")
+    connection.execute("UPDATE meta SET value = '1' WHERE key = 'schema'")
+    connection.execute("INSERT INTO participants VALUES ('P02', 1, 1, 'now', NULL)")
+    connection.commit()
+    connection.close()
+    with pytest.raises(ExperimentError, match=r"participants P01, P02 share number 1"):
+        StudyDatabase(path, study=french.name)
+
+
+def test_case12_a_version_1_database_is_upgraded(tmp_path: Path, french: StudyConfig) -> None:
+    path = tmp_path / "study.db"
+    with StudyDatabase(path, study=french.name) as db:
+        answer_all(db, french, "P01", trials=2)
+    connection = sqlite3.connect(path)
+    connection.execute("DROP INDEX participants_number")
+    connection.execute("DROP TABLE leases")
+    connection.execute("UPDATE meta SET value = '1' WHERE key = 'schema'")
+    connection.commit()
+    connection.close()
+    with StudyDatabase(path, study=french.name) as db:
+        _, start = open_participant(db, french, "P01")
+        assert start == 3
+    assert read(path, "SELECT value FROM meta WHERE key = 'schema'") == [("2",)]
+    assert os.path.getsize(path) > 0
