@@ -8,11 +8,16 @@ crashed, the same command resumes at the first unanswered trial.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from app.commands.render import parse_size
 from app.errors import CommandError
+
+if TYPE_CHECKING:
+    from experiment.config import StudyConfig
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -58,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     database = args.db if args.db is not None else config.database
     if database is None:
         raise CommandError(f"{args.config}: the study names no database; give --db")
-    _refuse_finished(config, database, args.participant, redo=args.redo)
+    _refuse_early(config, database, args.participant, redo=args.redo)
+    _require_display()
     options = DesktopOptions(
         cache=args.cache or default_cache(),
         size=size,
@@ -81,15 +87,33 @@ def run(args: argparse.Namespace) -> int:
     return 1
 
 
-def _refuse_finished(config: object, database: Path, participant: str, *, redo: bool) -> None:
-    """A finished participant is refused before any window opens (unless ``--redo``)."""
+def _require_display() -> None:
+    """No window can open without a display: say so before anything is created."""
+    if not sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")):
+        return
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise CommandError(
+            "no display (DISPLAY is not set): laughlab run opens a window; run it in the"
+            " desktop session (laughlab simulate runs scripted participants without one)"
+        )
+
+
+def _refuse_early(config: StudyConfig, database: Path, participant: str, *, redo: bool) -> None:
+    """Refused before any window opens: a finished participant (unless ``--redo``), one in a
+    session elsewhere, or a study whose design changed since the database was started."""
     from experiment.storage import StudyDatabase
 
-    if redo or not database.is_file():
+    if not database.exists():
         return
-    with StudyDatabase(database, study=config.name) as db:  # type: ignore[attr-defined]
+    with StudyDatabase(database, study=config.name) as db:
+        problem = db.design_problem(config)
+        if problem is not None:
+            raise CommandError(problem)
+        holder = db.held_elsewhere(participant)
+        if holder is not None:
+            raise CommandError(db.busy_message(holder))
         record = db.participant(participant)
-    if record is not None and record.finished:
+    if record is not None and record.finished and not redo:
         raise CommandError(
             f"{database}: participant {participant!r} has finished the study ({record.number});"
             " give --redo to run them again"

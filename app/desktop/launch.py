@@ -85,13 +85,16 @@ def run_desktop(
     from app.render.window import Window, WindowOptions
 
     model = build_agent()
-    db = StudyDatabase(database, study=config.name)
-    window = None
+    # The window first: without a display nothing is created (no database either).
+    window = Window(
+        model, WindowOptions(size=options.size, fullscreen=options.fullscreen, vsync=options.vsync)
+    )
     try:
-        window = Window(
-            model,
-            WindowOptions(size=options.size, fullscreen=options.fullscreen, vsync=options.vsync),
-        )
+        db = StudyDatabase(database, study=config.name)
+    except BaseException:
+        window.close()
+        raise
+    try:
         gui = Gui(window)
         audio = config.audio
         sound = Sound(
@@ -121,5 +124,4 @@ def run_desktop(
             db = setup.db
     finally:
         db.close()
-        if window is not None:
-            window.close()
+        window.close()

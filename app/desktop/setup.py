@@ -37,6 +37,12 @@ def describe(db: StudyDatabase, config: StudyConfig, participant: str) -> tuple[
         check_participant_id(participant)
     except ExperimentError as error:
         return False, str(error)
+    problem = db.design_problem(config)
+    if problem is not None:
+        return False, problem
+    holder = db.held_elsewhere(participant)
+    if holder is not None:
+        return False, db.busy_message(holder)
     record = db.participant(participant)
     if record is None:
         number = db.next_number()
