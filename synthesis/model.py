@@ -190,34 +190,37 @@ class LaughRequest:
         prosody: Prosody | None = None,
         intensity: float = 0.8,
         tolerance: float = 1e-3,
+        names: Sequence[str] | None = None,
     ) -> LaughRequest:
         """Build a request from ``(start, end, label)`` intervals, checking they tile time.
 
         The first interval must start at 0 (within ``tolerance`` seconds); each next one must
-        start where the previous ended. Overlaps and gaps raise :class:`SynthesisError`.
+        start where the previous ended. Overlaps and gaps raise :class:`SynthesisError`, whose
+        message names the interval as the file does (``names[i]``: ``intervals [2]``,
+        ``line 3``), or else ``segment k`` counting from 1.
         """
         phonemes = []
         previous_end = 0.0
         for i, (start, end, label) in enumerate(intervals):
+            name = names[i] if names is not None else f"segment {i + 1}"
             if not (math.isfinite(start) and math.isfinite(end)):
-                raise SynthesisError(f"segment {i} has a non-finite time ({start!r}, {end!r})")
+                raise SynthesisError(f"{name} has a non-finite time ({start!r}, {end!r})")
             if i == 0 and start < -tolerance:
-                raise SynthesisError(f"segment 0 ({label!r}) starts at {start:.4f} s, before t = 0")
+                raise SynthesisError(f"{name} ({label!r}) starts at {start:.4f} s, before t = 0")
             if start < previous_end - tolerance:
                 raise SynthesisError(
-                    f"segment {i} ({label!r}) starts at {start:.4f} s, overlapping the previous "
+                    f"{name} ({label!r}) starts at {start:.4f} s, overlapping the previous "
                     f"one which ends at {previous_end:.4f} s"
                 )
             if start > previous_end + tolerance:
-                what = "the start" if i == 0 else "the previous segment"
+                where = "not at 0" if i == 0 else f"the previous one ends at {previous_end:.4f} s"
                 raise SynthesisError(
-                    f"gap before segment {i} ({label!r}): starts at {start:.4f} s, "
-                    f"{what} ends at {previous_end:.4f} s"
+                    f"gap before {name} ({label!r}): starts at {start:.4f} s, {where}"
                 )
             try:
                 phonemes.append(Phoneme(label, end - previous_end))
             except SynthesisError as error:
-                raise SynthesisError(f"segment {i} ({start:.4f}-{end:.4f} s): {error}") from None
+                raise SynthesisError(f"{name} ({start:.4f}-{end:.4f} s): {error}") from None
             previous_end = end
         return cls(tuple(phonemes), prosody=prosody, intensity=intensity)
 

@@ -63,8 +63,10 @@ def normalize_label(label: str) -> str:
     key = label.strip().lower()
     key = ALIASES.get(key, key)
     if key not in _INDEX:
+        # One bad label must not flood the one-line error (HTS full-context labels run long).
+        shown = repr(label if len(label) <= 40 else label[:37] + "...")
         raise SynthesisError(
-            f"unknown pseudo-phoneme label ({label!r}); expected one of {', '.join(PHONEMES)}"
+            f"unknown pseudo-phoneme label ({shown}); expected one of {', '.join(PHONEMES)}"
         )
     return key
 

@@ -218,7 +218,7 @@ def write_arkit_csv(animation: Animation, path: Path, *, start: float = 0.0) -> 
         writer.writerow(["Timecode", "BlendShapeCount", *COLUMNS])
         for i, row in enumerate(values):
             writer.writerow(
-                [timecode(start + i, animation.fps), len(COLUMNS), *(f"{v:.6f}" for v in row)]
+                [timecode(start + i, animation.fps), len(COLUMNS), *(f"{v:.10f}" for v in row)]
             )
 
 

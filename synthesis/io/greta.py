@@ -7,18 +7,21 @@
 ``pitchFeature.txt``, ``energyFeature.txt``
     Pitch (Hz, 0 = unvoiced) and energy (RMS amplitude) at 100 frames/s. Optional, but together.
 
-Values are separated by any whitespace. Writing quantises: each boundary between phonemes is
-rounded to the nearest 25 fps frame (so the total moves by at most 20 ms), a phoneme shorter
-than one frame keeps one frame, and prosody is padded or trimmed to the quantised total.
+Values are separated by any whitespace. A phoneme of 0 frames is dropped, with a warning, as
+Greta's player does (``delete0DurationPhoneme``; Greta's own data has them). Writing
+quantises: each boundary between phonemes is rounded to the nearest 25 fps frame (so the total
+moves by at most 20 ms), a phoneme shorter than one frame keeps one frame, and prosody is padded
+or trimmed to the quantised total.
 """
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from synthesis.errors import SynthesisError
+from synthesis.errors import SynthesisError, SynthesisWarning
 from synthesis.io._common import (
     RequestParts,
     located,
@@ -52,16 +55,34 @@ def read(folder: Path) -> RequestParts:
             f"{folder}: {DURATIONS_FILE} has {len(durations)} durations but {PHONEMES_FILE} has "
             f"{len(indices)} phoneme indices"
         )
-    phonemes = []
+    phonemes, dropped = [], []
     for position, (index, frames) in enumerate(zip(indices, durations, strict=True), start=1):
         if not 1 <= index <= len(PHONEMES):
             with located(folder / PHONEMES_FILE):
                 raise SynthesisError(f"value {position} is not an index 1..14 ({index})")
-        if frames <= 0:
+        if frames < 0:
             with located(folder / DURATIONS_FILE):
-                raise SynthesisError(f"duration {position} must be >= 1 frame ({frames})")
+                raise SynthesisError(f"duration {position} must be >= 0 frames ({frames})")
+        if frames == 0:
+            dropped.append(position)
+            continue
         phonemes.append(Phoneme(PHONEMES[index - 1], frames / FPS))
+    if dropped:
+        _warn_dropped(folder / DURATIONS_FILE, dropped, kept=len(phonemes))
     return RequestParts(tuple(phonemes), _prosody(folder))
+
+
+def _warn_dropped(path: Path, positions: list[int], *, kept: int) -> None:
+    listed = ", ".join(str(p) for p in positions[:10]) + (", ..." if len(positions) > 10 else "")
+    if not kept:
+        raise SynthesisError(f"{path}: every duration is 0 frames (nothing to laugh)")
+    # stacklevel 5 points past read, the reader table and read_request at the caller.
+    warnings.warn(
+        f"{path}: dropped {len(positions)} phoneme(s) of 0 frames, as Greta does "
+        f"(positions {listed})",
+        SynthesisWarning,
+        stacklevel=5,
+    )
 
 
 def write(request: LaughRequest, folder: Path) -> None:

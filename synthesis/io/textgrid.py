@@ -6,8 +6,11 @@ Binary TextGrids are refused: save them as text in Praat.
 
 The tier read is the first interval tier named like a phone tier (``phones``, ``phonemes``,
 ``laugh``, ... see :data:`PHONE_TIER_NAMES`, case-insensitive), else the first interval tier.
-Intervals must cover the tier from t = 0 without gaps; empty intervals are silence. TextGrids
-hold no prosody: give a recording with ``wav=``.
+The phonemes run from t = 0; empty intervals are silence, and so is time a tier leaves
+without an interval (ELAN's exports start the first interval after 0 and skip unlabelled
+stretches; Praat's own tiers have none). Errors name the tier and the interval as Praat does,
+counting from 1: ``tier 1 ('phone'): intervals [2] (0.3154-0.3853 s): unknown pseudo-phoneme
+label ('m')``. TextGrids hold no prosody: give a recording with ``wav=``.
 
 Reading uses a strict reader of Praat's token stream rather than praatio's, which stops silently
 at a truncated short-form file and drops minus signs from times; writing uses praatio, whose
@@ -55,20 +58,23 @@ def read_intervals(path: Path) -> list[tuple[float, float, str]]:
     """The phone tier's ``(start, end, label)`` intervals with labels as written in the file.
 
     For corpora whose labels go through a label map before they become pseudo-phonemes;
-    errors are prefixed with ``path``.
+    time the tier leaves without an interval comes as an empty label. Errors are prefixed
+    with ``path``.
     """
     with located(path):
-        return parse_intervals(read_text(path))
+        return [interval for interval, _ in parse_intervals(read_text(path))]
 
 
 def parse(text: str) -> RequestParts:
     """Parse the text of a TextGrid (long or short form)."""
-    intervals = parse_intervals(text)
-    return RequestParts(LaughRequest.from_intervals(intervals, tolerance=1e-6).phonemes)
+    named = parse_intervals(text)
+    intervals, names = [interval for interval, _ in named], [name for _, name in named]
+    request = LaughRequest.from_intervals(intervals, tolerance=1e-6, names=names)
+    return RequestParts(request.phonemes)
 
 
-def parse_intervals(text: str) -> list[tuple[float, float, str]]:
-    """The raw intervals of the phone tier of a TextGrid's text."""
+def parse_intervals(text: str) -> list[tuple[tuple[float, float, str], str]]:
+    """The phone tier's intervals, gaps filled with silence, each with the name Praat gives it."""
     if '"ooTextFile' not in text[:1000]:
         start = text.lstrip()[:20]
         raise SynthesisError(
@@ -87,7 +93,8 @@ def parse_intervals(text: str) -> list[tuple[float, float, str]]:
         raise SynthesisError("the TextGrid has no tiers (<absent>)")
     tiers = [_tier(tokens, i + 1) for i in range(tokens.count("the number of tiers"))]
     tokens.finish()
-    return _phone_tier(tiers)
+    number, name, intervals = _phone_tier(tiers)
+    return _with_gaps(intervals, f"tier {number} ({quote(name)})")
 
 
 def write(request: LaughRequest, path: Path, *, form: Literal["long", "short"] = "long") -> None:
@@ -178,12 +185,37 @@ def _tier(tokens: _Tokens, number: int) -> _Tier:
     return kind, name, intervals
 
 
-def _phone_tier(tiers: list[_Tier]) -> list[tuple[float, float, str]]:
-    interval_tiers = [tier for tier in tiers if tier[0] == "IntervalTier"]
+def _phone_tier(tiers: list[_Tier]) -> tuple[int, str, list[tuple[float, float, str]]]:
+    """The tier to read: its number (from 1), name and intervals."""
+    interval_tiers = [
+        (number, name, intervals)
+        for number, (kind, name, intervals) in enumerate(tiers, start=1)
+        if kind == "IntervalTier"
+    ]
     if not interval_tiers:
         names = ", ".join(quote(name) for _, name, _ in tiers) or "none"
         raise SynthesisError(f"the TextGrid has no interval tier (tiers: {names})")
-    for _, name, intervals in interval_tiers:
-        if name.strip().lower() in PHONE_TIER_NAMES:
-            return intervals
-    return interval_tiers[0][2]
+    for tier in interval_tiers:
+        if tier[1].strip().lower() in PHONE_TIER_NAMES:
+            return tier
+    return interval_tiers[0]
+
+
+def _with_gaps(
+    intervals: list[tuple[float, float, str]], tier: str
+) -> list[tuple[tuple[float, float, str], str]]:
+    """Intervals named ``intervals [k]``, with an empty (silent) one wherever the tier has none.
+
+    Praat never writes gaps, so a gap is an ELAN-style export's unlabelled time (its first
+    interval may start after 0); overlaps are left for the request's own check.
+    """
+    if not intervals:
+        raise SynthesisError(f"{tier} has no intervals")
+    named = []
+    previous_end = 0.0
+    for k, (start, end, label) in enumerate(intervals, start=1):
+        if start > previous_end + 1e-6:
+            named.append(((previous_end, start, ""), f"{tier}: the time before intervals [{k}]"))
+        named.append(((start, end, label), f"{tier}: intervals [{k}]"))
+        previous_end = end
+    return named

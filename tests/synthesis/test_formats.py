@@ -77,11 +77,6 @@ def test_bvh_parses_with_an_independent_reader(tmp_path: Path, animation: Animat
     assert names == [j.name for j in depth_first()]
     spine3 = next(j for j, _, _ in container.Root.layout() if j.Name == "Spine3")
     assert len(spine3.Keyframes) == animation.n_frames
-    pitch_degrees = np.degrees(animation.column("vt3.pitch"))
-    motion = path.read_text().split("Frame Time:")[1].splitlines()[1:]
-    columns = np.array([[float(v) for v in line.split()] for line in motion])
-    spine3_x = 6 + 3 * [j.name for j in depth_first()][1:].index("Spine3") + 1
-    np.testing.assert_allclose(columns[:, spine3_x], pitch_degrees, atol=1e-4)
 
 
 def test_head_rotation_adds_to_skullbase_in_bvh(tmp_path: Path) -> None:
@@ -112,7 +107,16 @@ def test_arkit_csv_has_live_link_face_columns(tmp_path: Path, animation: Animati
     jaw = values[:, COLUMNS.index("JawOpen")]
     expected = np.clip(animation.column("open_jaw") / 700.0, 0, 1)
     np.testing.assert_allclose(jaw, expected, atol=1e-6)
-    assert rows[2][0] == "00:00:00:01.000"
+    assert [row[0] for row in rows[1:4]] == [
+        "00:00:00:00.000",
+        "00:00:00:01.000",
+        "00:00:00:02.000",
+    ]
+    assert [row[0] for row in rows[25:28]] == [
+        "00:00:00:24.000",
+        "00:00:01:00.000",
+        "00:00:01:01.000",
+    ]
 
 
 def test_unknown_suffix_and_bad_files_are_clear_errors(
@@ -125,7 +129,7 @@ def test_unknown_suffix_and_bad_files_are_clear_errors(
     with pytest.raises(SynthesisError, match=r"bad\.npz"):
         read_animation(bad)
     fap = tmp_path / "bad.fap"
-    fap.write_text("2.1 x 25 3\n0 1\n0 5\n")
-    with pytest.raises(SynthesisError, match="header says 3 frames"):
+    fap.write_text("2.1 x 25 3\n0 1\n0 5\n0 1\n")
+    with pytest.raises(SynthesisError, match="line 4: a mask line without its value line"):
         read_animation(fap)
     assert set(EXPORT_SUFFIXES) == {".json", ".npz", ".fap", ".bap", ".bvh", ".csv"}

@@ -110,11 +110,11 @@ def test_request_boundaries() -> None:
 @pytest.mark.parametrize(
     ("intervals", "message"),
     [
-        ([(0.0, 0.2, "a"), (0.1, 0.3, "e")], "segment 1 .* overlapping"),
-        ([(0.0, 0.2, "a"), (0.3, 0.4, "e")], "gap before segment 1"),
-        ([(0.1, 0.2, "a")], "gap before segment 0"),
+        ([(0.0, 0.2, "a"), (0.1, 0.3, "e")], "segment 2 .* overlapping"),
+        ([(0.0, 0.2, "a"), (0.3, 0.4, "e")], "gap before segment 2"),
+        ([(0.1, 0.2, "a")], "gap before segment 1 .* not at 0"),
         ([(-0.1, 0.2, "a")], "before t = 0"),
-        ([(0.0, 0.0, "a")], r"segment 0 \(0\.0000-0\.0000 s\): duration=0\.0 must be > 0"),
+        ([(0.0, 0.0, "a")], r"segment 1 \(0\.0000-0\.0000 s\): duration=0\.0 must be > 0"),
         ([(0.0, math.nan, "a")], "non-finite time"),
         ([(0.0, 0.2, "zz")], "unknown pseudo-phoneme"),
     ],
