@@ -13,9 +13,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "play",
         help="play an animation or laugh request in a window, with its sound",
         description=(
-            "Opens a window and plays INPUT (an animation file or a laugh request, synthesized "
-            "with the default model). The sound's playback position is the clock, so the lips "
-            "stay on the sound. Esc quits."
+            "Opens a window and plays INPUT (an animation file, a Live Link Face .csv capture "
+            "included, or a laugh request, synthesized with the default model). The sound's "
+            "playback position is the clock, so the lips stay on the sound. Esc quits."
         ),
     )
     parser.add_argument("input", type=Path, help="animation file or laugh request")

@@ -37,7 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="render an animation or laugh request to MP4 video or a PNG contact sheet",
         description=(
             "Renders the agent offscreen (EGL). INPUT is an animation (.json/.npz from "
-            "'laughlab synth') or a laugh request (.json/.TextGrid/.lab/Greta folder), which is "
+            "'laughlab synth', a Greta .fap/.bap, a Live Link Face .csv capture, played at its "
+            "own frame rate) or a laugh request (.json/.TextGrid/.lab/Greta folder), which is "
             "synthesized with the default model. --out X.mp4 writes H.264 with the laugh's "
             "sound; --out X.png writes a contact sheet of frames."
         ),

@@ -16,10 +16,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Synthesizes the lips/jaw (contextual Gaussian models), head/eyebrows (segment "
             "concatenation) and torso/shoulders (PD control) of a laugh request and writes them "
-            "as .json, .npz, Greta .fap/.bap, .bvh or ARKit .csv (chosen by OUT's suffix)."
+            "as .json, .npz, Greta .fap/.bap, .bvh or ARKit .csv (chosen by OUT's suffix). "
+            "An animation file as INPUT (a Live Link Face .csv capture, a .fap/.bap, .json/.npz) "
+            "is converted to OUT's format instead."
         ),
     )
-    parser.add_argument("input", type=Path, help="laugh request: .TextGrid, .lab, .json or folder")
+    parser.add_argument(
+        "input", type=Path, help="laugh request (.TextGrid, .lab, .json, folder) or animation"
+    )
     parser.add_argument("--out", type=Path, required=True, help="output animation file")
     parser.add_argument("--wav", type=Path, help="recording whose prosody (Praat) drives the lips")
     parser.add_argument(
@@ -50,8 +54,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from app.render.inputs import is_animation_file
     from synthesis.bundle import load_model_or_default
-    from synthesis.formats import EXPORT_SUFFIXES, write_animation
+    from synthesis.formats import EXPORT_SUFFIXES, read_animation, write_animation
     from synthesis.io import read_request
     from synthesis.model import check_fps
     from synthesis.perform import perform
@@ -62,6 +67,11 @@ def run(args: argparse.Namespace) -> int:
             f"(use one of {', '.join(EXPORT_SUFFIXES)})"
         )
     check_fps(args.fps)
+    if is_animation_file(args.input):  # a capture or another engine's file: converted as it is
+        animation = read_animation(args.input)
+        write_animation(animation, args.out)
+        print(f"wrote {args.out} ({animation.n_frames} frames at {animation.fps:g} fps)")
+        return 0
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
     performance = perform(
         request,

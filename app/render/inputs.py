@@ -10,8 +10,9 @@ import numpy as np
 from app.errors import CommandError
 from synthesis.model import Animation
 
-ANIMATION_SUFFIXES = (".npz",)
-"""Suffixes that are always animation files; a ``.json`` is one if it says so."""
+ANIMATION_SUFFIXES = (".npz", ".fap", ".bap", ".csv")
+"""Suffixes that are always animation files (a ``.csv`` is a Live Link Face capture); a
+``.json`` is one if it says so."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,7 +32,8 @@ def _is_animation_json(path: Path) -> bool:
 
 
 def is_animation_file(path: Path) -> bool:
-    """Whether ``path`` holds an animation (written by ``laughlab synth``), not a request."""
+    """Whether ``path`` holds an animation (written by ``laughlab synth``, Greta or an iPhone's
+    Live Link Face), not a request."""
     suffix = path.suffix.lower()
     return suffix in ANIMATION_SUFFIXES or (suffix == ".json" and _is_animation_json(path))
 
