@@ -76,12 +76,12 @@ def _warn_dropped(path: Path, positions: list[int], *, kept: int) -> None:
     listed = ", ".join(str(p) for p in positions[:10]) + (", ..." if len(positions) > 10 else "")
     if not kept:
         raise SynthesisError(f"{path}: every duration is 0 frames (nothing to laugh)")
-    # stacklevel 5 points past read, the reader table and read_request at the caller.
+    # stacklevel 4 points past read and read_request at their caller.
     warnings.warn(
         f"{path}: dropped {len(positions)} phoneme(s) of 0 frames, as Greta does "
         f"(positions {listed})",
         SynthesisWarning,
-        stacklevel=5,
+        stacklevel=4,
     )
 
 
