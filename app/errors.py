@@ -9,19 +9,8 @@ class CommandError(Exception):
 
 def user_error_types() -> tuple[type[BaseException], ...]:
     """Every package's error type for bad input: the CLI prints these as one line, exit 2."""
+    from analysis.errors import AnalysisError
+    from experiment.errors import ExperimentError
     from synthesis.errors import SynthesisError
 
-    types: list[type[BaseException]] = [CommandError, SynthesisError]
-    try:
-        from analysis.errors import AnalysisError
-    except ImportError:  # the analysis package is optional while it is being built
-        pass
-    else:
-        types.append(AnalysisError)
-    try:
-        from experiment.errors import ExperimentError
-    except ImportError:
-        pass
-    else:
-        types.append(ExperimentError)
-    return tuple(types)
+    return (CommandError, SynthesisError, AnalysisError, ExperimentError)

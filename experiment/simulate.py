@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from experiment import session as s
+from experiment import session
 from experiment.config import Riddle, StudyConfig
 from experiment.listener import SAMPLE_RATE, Listener, to_listener_pcm
 from experiment.plan import Plan
@@ -119,27 +119,27 @@ class ScriptedParticipant:
         voices = self.config.simulation.voices
         return voices[(self.plan.number - 1) % len(voices)]
 
-    def respond(self, action: s.Action, trial_position: int) -> list[s.Event]:
+    def respond(self, action: session.Action, trial_position: int) -> list[session.Event]:
         rng = self.rng(trial_position, _action_code(action))
-        if isinstance(action, (s.ShowMessage, s.ShowRiddle)):
-            if isinstance(action, s.ShowMessage) and action.ok is None:
+        if isinstance(action, (session.ShowMessage, session.ShowRiddle)):
+            if isinstance(action, session.ShowMessage) and action.ok is None:
                 return []
-            return [s.Ok(self.clock.advance(rng.uniform(*READING_S)))]
-        if isinstance(action, s.Say):
+            return [session.Ok(self.clock.advance(rng.uniform(*READING_S)))]
+        if isinstance(action, session.Say):
             riddle = self.config.riddle(action.riddle)
             speech = riddle_speech(riddle, action.part, voice=self.config.voice, cache=self.cache)
-            return [s.SpeechFinished(self.clock.advance(speech.duration_s))]
-        if isinstance(action, s.Wait):
-            return [s.TimerElapsed(self.clock.advance(action.seconds))]
-        if isinstance(action, s.StartListening):
+            return [session.SpeechFinished(self.clock.advance(speech.duration_s))]
+        if isinstance(action, session.Wait):
+            return [session.TimerElapsed(self.clock.advance(action.seconds))]
+        if isinstance(action, session.StartListening):
             return [self.listen(trial_position, rng)]
-        if isinstance(action, s.PlayReaction):
-            return [s.ReactionFinished(self.clock.advance(_reaction_seconds(action)))]
-        if isinstance(action, s.ShowQuestionnaire):
+        if isinstance(action, session.PlayReaction):
+            return [session.ReactionFinished(self.clock.advance(_reaction_seconds(action)))]
+        if isinstance(action, session.ShowQuestionnaire):
             return self.answer(action, trial_position, rng)
         return []
 
-    def listen(self, position: int, rng: np.random.Generator) -> s.Triggered:
+    def listen(self, position: int, rng: np.random.Generator) -> session.Triggered:
         """Tell the riddle into the real listener; the event it fires (or its timeout)."""
         trial = self.plan.trials[position - 1]
         simulation = self.config.simulation
@@ -170,30 +170,32 @@ class ScriptedParticipant:
             self.clock.advance(listener.frame_s)
         latency = trigger.time_s - telling.answer_end_s
         self.latencies.append(latency)
-        return s.Triggered(started + trigger.time_s, trigger.reason, latency, listener.segments)
+        return session.Triggered(
+            started + trigger.time_s, trigger.reason, latency, listener.segments
+        )
 
     def answer(
-        self, action: s.ShowQuestionnaire, position: int, rng: np.random.Generator
-    ) -> list[s.Event]:
+        self, action: session.ShowQuestionnaire, position: int, rng: np.random.Generator
+    ) -> list[session.Event]:
         trial = self.plan.trials[position - 1]
         rater = Rater.draw(ResponseModel(), self.rng(0))
-        events: list[s.Event] = []
+        events: list[session.Event] = []
         for question in action.questions:
             rating = rater.rate(
                 rng, item=question.key, condition=trial.condition, position=position
             )
             events.append(
-                s.Answered(self.clock.advance(rater.response_time(rng)), question.key, rating)
+                session.Answered(self.clock.advance(rater.response_time(rng)), question.key, rating)
             )
-        events.append(s.Ok(self.clock.advance(rng.uniform(0.5, 1.5))))
+        events.append(session.Ok(self.clock.advance(rng.uniform(0.5, 1.5))))
         return events
 
 
-def _action_code(action: s.Action) -> int:
+def _action_code(action: session.Action) -> int:
     return sum(type(action).__name__.encode())
 
 
-def _reaction_seconds(action: s.PlayReaction) -> float:
+def _reaction_seconds(action: session.PlayReaction) -> float:
     if action.duration_s is not None:
         return action.duration_s
     from synthesis.io import read_request
@@ -223,10 +225,10 @@ def simulate_session(
 ) -> SessionSummary:
     """Run one scripted participant through the real session, resuming where they stopped."""
     plan, start = open_participant(db, config, participant)
-    machine = s.Session(config, plan, start_position=start)
+    machine = session.Session(config, plan, start_position=start)
     session_id = db.start_session(participant, kind="simulate", start_position=start)
     actor = ScriptedParticipant(config, plan, cache, seed, _Clock(realtime=realtime))
-    pending: deque[s.Event] = deque([s.Begin(0.0)])
+    pending: deque[session.Event] = deque([session.Begin(0.0)])
     answers = 0
     while pending:
         logged = len(machine.log)
@@ -241,16 +243,18 @@ def simulate_session(
     return SessionSummary(participant, start, answers, tuple(actor.latencies))
 
 
-def _store(db: StudyDatabase, session_id: int, machine: s.Session, action: s.Action) -> int:
+def _store(
+    db: StudyDatabase, session_id: int, machine: session.Session, action: session.Action
+) -> int:
     """Carry out the storage actions; 1 when an answer was committed."""
     participant = machine.plan.participant
-    if isinstance(action, s.SaveAnswer):
+    if isinstance(action, session.SaveAnswer):
         trial = machine.plan.trials[action.position - 1]
         db.save_answer(
             session_id, participant, trial, item=action.item, rating=action.rating, rt_s=action.rt_s
         )
         return 1
-    if isinstance(action, s.TrialDone):
+    if isinstance(action, session.TrialDone):
         db.finish_trial(participant, action.position)
     return 0
 

@@ -12,7 +12,7 @@ from typing import Final
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import Material, Part, grid_part, smoothstep
 from app.agent.skeleton import EYE_RADIUS, JOINT_INDEX, JOINTS
 from app.agent.style import Style
@@ -167,7 +167,7 @@ def build_brow(side: str, style: Style) -> Part:
         + across[:, None] * height[None, :]
         - 0.0008 * across[:, None] * (1 - along)
     )
-    zz = lm.skin_z(xx, yy) + 0.0007 + 0.0006 * (1 - across[:, None] ** 2)
+    zz = landmarks.skin_z(xx, yy) + 0.0007 + 0.0006 * (1 - across[:, None] ** 2)
     grid = np.stack([xx, yy, zz], -1)
     from app.agent.mesh import grid_triangles
 

@@ -16,7 +16,7 @@ from typing import Final, Literal
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import smoothstep, vertex_normals
 
 Side = Literal["upper", "lower", "any", "brow", "cheek", "jaw"]
@@ -73,8 +73,8 @@ def _mirror_secondary(bump: Secondary) -> Secondary:
 
 
 def _regions() -> dict[str, Region]:
-    w, y0 = lm.MOUTH_HALF_WIDTH, lm.MOUTH_Y
-    top, bottom = y0 + float(lm.upper_lip_border(np.array(0.0))), y0 - 0.0098
+    w, y0 = landmarks.MOUTH_HALF_WIDTH, landmarks.MOUTH_Y
+    top, bottom = y0 + float(landmarks.upper_lip_border(np.array(0.0))), y0 - 0.0098
     left: dict[str, Region] = {
         "stretch_l_cornerlip": Region(w, y0, (1.0, 0.0, -0.4), (0.017, 0.011), "any", "MW"),
         "lower_t_lip_lm": Region(w / 2, y0, (0.0, -1.0, 0.0), (0.009, 0.008), "upper", "MNS"),
@@ -119,7 +119,7 @@ def _regions() -> dict[str, Region]:
     return regions
 
 
-CORNER_X: Final[float] = lm.MOUTH_HALF_WIDTH + 0.006
+CORNER_X: Final[float] = landmarks.MOUTH_HALF_WIDTH + 0.006
 """Where the skin beside a mouth corner bunches up in a smile (m)."""
 
 
@@ -132,7 +132,7 @@ def _secondaries() -> dict[str, tuple[Secondary, ...]]:
         Secondary(0.0262, 1.6015, (0.0, 0.0, -1.0), 0.016, 0.0055, fold, 0.16),
         Secondary(0.037, 1.607, (0.25, 0.5, 1.0), 0.014, 0.011, fold, 0.55),
         # the skin beside and below the corners rises with them, curving the mouth's outline
-        Secondary(CORNER_X, lm.MOUTH_Y - 0.006, (0.1, 1.0, -0.1), 0.011, 0.011, 0.0, 0.35),
+        Secondary(CORNER_X, landmarks.MOUTH_Y - 0.006, (0.1, 1.0, -0.1), 0.011, 0.011, 0.0, 0.35),
     )
     cheek = (Secondary(0.034, 1.645, (0.0, 0.5, 1.0), 0.016, 0.008, 0.0, 0.25),)
     left = {
@@ -171,9 +171,11 @@ def _side_mask(side: Side, positions: np.ndarray, tags: dict[str, np.ndarray]) -
     if side == "jaw":
         return tags["jaw"]
     if side == "brow":
-        return smoothstep(lm.EYE_Y + 0.007, lm.EYE_Y + 0.019, y)
+        return smoothstep(landmarks.EYE_Y + 0.007, landmarks.EYE_Y + 0.019, y)
     if side == "cheek":
-        return smoothstep(lm.EYE_Y - 0.004, lm.EYE_Y - 0.016, y) * (1.0 - 0.6 * tags["lower"])
+        return smoothstep(landmarks.EYE_Y - 0.004, landmarks.EYE_Y - 0.016, y) * (
+            1.0 - 0.6 * tags["lower"]
+        )
     return np.ones(len(positions))
 
 
@@ -225,7 +227,7 @@ def displacement_basis(positions: np.ndarray, tags: dict[str, np.ndarray]) -> np
         direction = np.asarray(region.direction, dtype=float)
         direction /= np.linalg.norm(direction)
         weights = region_weights(region, positions, tags)
-        basis[k] = weights[:, None] * direction * lm.FAPU_METRES[region.unit]
+        basis[k] = weights[:, None] * direction * landmarks.FAPU_METRES[region.unit]
         if "cornerlip" in name and name.startswith("raise"):
             basis[k] *= SMILE_GAIN
         for bump in SECONDARIES.get(name, ()):
@@ -233,7 +235,7 @@ def displacement_basis(positions: np.ndarray, tags: dict[str, np.ndarray]) -> np
             carried /= np.linalg.norm(carried)
             amount = bump.gain * secondary_weights(bump, positions)
             amount *= SMILE_GAIN if "cornerlip" in name else 1.0
-            basis[k] += amount[:, None] * carried * lm.FAPU_METRES[region.unit]
+            basis[k] += amount[:, None] * carried * landmarks.FAPU_METRES[region.unit]
     return basis
 
 

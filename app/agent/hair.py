@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import Material, Part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX
 from app.agent.style import Style
@@ -54,8 +54,10 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
     y = y + NAPE_RISE * back * falling
     skull_y = np.maximum(y, FALL_Y)
     volume = 0.0085 + 0.011 * smoothstep(1.76, 1.66, y) + 0.004 * smoothstep(1.79, 1.765, y)
-    point = lm.skull_point(theta, skull_y, inflate=0.0)
-    centre = np.stack([np.zeros_like(point[..., 0]), skull_y, np.full_like(theta, lm.HEAD_Z0)], -1)
+    point = landmarks.skull_point(theta, skull_y, inflate=0.0)
+    centre = np.stack(
+        [np.zeros_like(point[..., 0]), skull_y, np.full_like(theta, landmarks.HEAD_Z0)], -1
+    )
     radial = point - centre
     radial[..., 1] = radial[..., 1] * 0.35 + 1e-6
     radial /= np.linalg.norm(radial, axis=-1, keepdims=True)
@@ -67,7 +69,7 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
         0.08 * smoothstep(FALL_Y, bottom, y) ** 1.6
         + 0.16 * smoothstep(bottom + 0.04, bottom, y) ** 2.5
     )
-    offset = point - np.stack([np.zeros_like(theta), y, np.full_like(theta, lm.HEAD_Z0)], -1)
+    offset = point - np.stack([np.zeros_like(theta), y, np.full_like(theta, landmarks.HEAD_Z0)], -1)
     offset[..., 1] = 0.0
     point = point - tuck[..., None] * offset
     edge = np.minimum(u, 1 - u) * (2 * np.pi - 2 * gap)
@@ -80,7 +82,7 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
 def build_hair(style: Style) -> Part:
     """The hair shell, skinned to the skull."""
     top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
-    crown_rows = 1.74 + (lm.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
+    crown_rows = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
     rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 26)])
     u = np.linspace(0.0, 1.0, 57)
     grid = _ring(rows[:, None], u[None, :])

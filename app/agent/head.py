@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import Material, Part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX
 from app.agent.style import Style
@@ -28,8 +28,8 @@ def _sample(spacing: np.ndarray, grid: np.ndarray, count_hint: float = 1.0) -> n
 
 def head_rows() -> np.ndarray:
     """Heights of the grid rows, top to bottom, one exactly on the mouth line."""
-    y = np.linspace(lm.HEAD_BOTTOM_Y, lm.HEAD_TOP_Y, 2000)
-    slope = np.gradient(lm.front_depth(y), y)
+    y = np.linspace(landmarks.HEAD_BOTTOM_Y, landmarks.HEAD_TOP_Y, 2000)
+    slope = np.gradient(landmarks.front_depth(y), y)
     arc = np.sqrt(1.0 + slope**2)
     # the hair covers the skull above the forehead: fine rows only where the face is
     spacing = np.full_like(y, 0.0062)
@@ -38,7 +38,7 @@ def head_rows() -> np.ndarray:
     spacing = np.convolve(spacing, np.ones(60) / 60, mode="same")
     spacing[:30], spacing[-30:] = spacing[30], spacing[-31]
     rows = _sample(spacing / arc, y)[::-1]
-    rows[np.argmin(np.abs(rows - lm.MOUTH_Y))] = lm.MOUTH_Y
+    rows[np.argmin(np.abs(rows - landmarks.MOUTH_Y))] = landmarks.MOUTH_Y
     return rows
 
 
@@ -64,12 +64,12 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     """
     rows, columns = head_rows(), head_columns()
     theta, y = np.meshgrid(columns, rows)
-    grid = lm.skin_point(theta, y)
+    grid = landmarks.skin_point(theta, y)
     n_rows, n_cols = theta.shape
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(n_rows, n_cols, wrap=True)
-    mouth_row = int(np.argmin(np.abs(rows - lm.MOUTH_Y)))
-    seam = np.flatnonzero(np.abs(grid[mouth_row, :, 0]) < lm.MOUTH_HALF_WIDTH - 0.0004)
+    mouth_row = int(np.argmin(np.abs(rows - landmarks.MOUTH_Y)))
+    seam = np.flatnonzero(np.abs(grid[mouth_row, :, 0]) < landmarks.MOUTH_HALF_WIDTH - 0.0004)
     seam = seam[np.abs(columns[seam]) < 1.0]
     positions, triangles, duplicate = _split_mouth(positions, triangles, mouth_row, n_cols, seam)
     upper_rim = mouth_row * n_cols + seam
@@ -94,8 +94,8 @@ def _outer_tag(positions: np.ndarray, inner: np.ndarray) -> np.ndarray:
     """0 on the lips' inner contour (the mouth line, the inner lips), 1 from the vermilion
     border outwards, smooth across the red of the lips."""
     x, y = positions[:, 0], positions[:, 1]
-    above = y - lm.MOUTH_Y
-    border = np.where(above >= 0, lm.upper_lip_border(x), lm.lower_lip_border(x))
+    above = y - landmarks.MOUTH_Y
+    border = np.where(above >= 0, landmarks.upper_lip_border(x), landmarks.lower_lip_border(x))
     tag = smoothstep(0.1, 0.9, np.abs(above) / np.maximum(border, 0.0015))
     tag[inner != 0] = 0.0
     return tag
@@ -105,7 +105,7 @@ def _under_hair(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Triangles [shape=(M,)] that the hair always hides (it moves with the skull): the crown,
     and the back of the head above the nape."""
     x, y, z = positions[triangles].mean(axis=1).T
-    behind = np.abs(np.arctan2(x, z - lm.HEAD_Z0)) > 1.9
+    behind = np.abs(np.arctan2(x, z - landmarks.HEAD_Z0)) > 1.9
     return (y > 1.748) | (behind & (y > 1.62))
 
 
@@ -141,7 +141,7 @@ def _add_inner_lips(
     start = len(positions)
     for sign, rim in ((1.0, upper), (-1.0, lower)):
         rim_points = positions[rim]
-        across = np.clip(1 - (rim_points[:, 0] / lm.MOUTH_HALF_WIDTH) ** 2, 0.0, 1.0) ** 0.5
+        across = np.clip(1 - (rim_points[:, 0] / landmarks.MOUTH_HALF_WIDTH) ** 2, 0.0, 1.0) ** 0.5
         previous = rim
         for rise, depth in rings:
             ring = rim_points + np.stack(
@@ -172,10 +172,10 @@ def _lower_tag(
 ) -> np.ndarray:
     """1 for the lower lip and jaw side of the mouth line, 0 above, smooth beyond the corners."""
     x, y = positions[:, 0], positions[:, 1]
-    beyond = np.maximum(np.abs(x) - lm.MOUTH_HALF_WIDTH, 0.0)
+    beyond = np.maximum(np.abs(x) - landmarks.MOUTH_HALF_WIDTH, 0.0)
     soft = 0.0006 + 0.35 * beyond
-    tag = smoothstep(lm.MOUTH_Y + soft, lm.MOUTH_Y - soft, y)
-    on_seam_row = np.isclose(y, lm.MOUTH_Y) & (np.abs(x) < lm.MOUTH_HALF_WIDTH)
+    tag = smoothstep(landmarks.MOUTH_Y + soft, landmarks.MOUTH_Y - soft, y)
+    on_seam_row = np.isclose(y, landmarks.MOUTH_Y) & (np.abs(x) < landmarks.MOUTH_HALF_WIDTH)
     tag[:n_grid][on_seam_row[:n_grid]] = 0.0
     tag[duplicate] = 1.0
     tag[inner > 0], tag[inner < 0] = 0.0, 1.0
@@ -185,10 +185,10 @@ def _lower_tag(
 def _jaw_weight(positions: np.ndarray, lower: np.ndarray) -> np.ndarray:
     """How much each vertex follows the jaw: the lower face, fading towards the ears and neck."""
     x, y, z = positions.T
-    boundary = lm.MOUTH_Y + 0.55 * np.maximum(np.abs(x) - lm.MOUTH_HALF_WIDTH, 0.0)
+    boundary = landmarks.MOUTH_Y + 0.55 * np.maximum(np.abs(x) - landmarks.MOUTH_HALF_WIDTH, 0.0)
     below = smoothstep(boundary + 0.004, boundary - 0.010, y)
-    near_mouth = np.abs(x) < lm.MOUTH_HALF_WIDTH - 0.0003
-    below = np.where(near_mouth & (np.abs(y - lm.MOUTH_Y) < 0.004), lower, below)
+    near_mouth = np.abs(x) < landmarks.MOUTH_HALF_WIDTH - 0.0003
+    below = np.where(near_mouth & (np.abs(y - landmarks.MOUTH_Y) < 0.004), lower, below)
     forward = smoothstep(-0.03, 0.03, z)
     return below * forward
 
@@ -209,9 +209,13 @@ def _skin_part(
     alar = np.exp(-(((np.abs(x) - 0.0165) / 0.0022) ** 2) - ((y - 1.6215) / 0.0055) ** 2)
     shade = 1.0 - 0.45 * nostrils * smoothstep(0.08, 0.095, z) - 0.12 * alar
     colors = colors * shade[:, None]
-    depth_in = np.where(inner != 0, np.abs(z - lm.skin_z(x, np.full_like(x, lm.MOUTH_Y))), 0.0)
+    depth_in = np.where(
+        inner != 0, np.abs(z - landmarks.skin_z(x, np.full_like(x, landmarks.MOUTH_Y))), 0.0
+    )
     occlusion *= 1.0 - 0.8 * smoothstep(0.0, 0.009, depth_in)
-    seam = np.exp(-(((y - lm.MOUTH_Y) / 0.0009) ** 2)) * (np.abs(x) < lm.MOUTH_HALF_WIDTH + 0.002)
+    seam = np.exp(-(((y - landmarks.MOUTH_Y) / 0.0009) ** 2)) * (
+        np.abs(x) < landmarks.MOUTH_HALF_WIDTH + 0.002
+    )
     occlusion *= 1.0 - 0.35 * seam
     n = len(positions)
     part = Part(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import Material, Part, ellipsoid, grid_part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX
 from app.agent.style import Style
@@ -24,14 +24,14 @@ def _follow_jaw(part: Part, weight: np.ndarray) -> Part:
 def build_cavity(style: Style) -> Part:
     """A dark shell lining the mouth; its lower half follows the jaw."""
     # wider than the mouth at rest, so stretched corners still look into the mouth
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.003, 0.04), (0.029, 0.017, 0.03))
+    surface = ellipsoid((0.0, landmarks.MOUTH_Y - 0.003, 0.04), (0.029, 0.017, 0.03))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 21)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 12),
         color=style.mouth, material=Material.MOUTH, joint=0, wrap=True,
     )  # fmt: skip
     y, z = part.positions[:, 1], part.positions[:, 2]
     part.occlusion = 0.25 + 0.75 * smoothstep(0.03, 0.08, z)
-    return _follow_jaw(part, smoothstep(lm.MOUTH_Y + 0.004, lm.MOUTH_Y - 0.004, y))
+    return _follow_jaw(part, smoothstep(landmarks.MOUTH_Y + 0.004, landmarks.MOUTH_Y - 0.004, y))
 
 
 def _tooth_shading(arc: np.ndarray) -> np.ndarray:
@@ -44,11 +44,13 @@ def _tooth_shading(arc: np.ndarray) -> np.ndarray:
 def build_teeth(style: Style, *, upper: bool) -> Part:
     """One dental arch: crowns rising from pink gums, seen through the lips when they part."""
     half_angle, radius = 1.05, (0.0235 if upper else 0.0205)
-    front = lm.skin_z(np.array(0.0), np.array(lm.MOUTH_Y)) - (0.0115 if upper else 0.0132)
+    front = landmarks.skin_z(np.array(0.0), np.array(landmarks.MOUTH_Y)) - (
+        0.0115 if upper else 0.0132
+    )
     angle = np.linspace(-half_angle, half_angle, 45)
     arc = angle * radius
     sign = 1.0 if upper else -1.0
-    edge_y = lm.MOUTH_Y + (-0.0012 if upper else -0.0048)
+    edge_y = landmarks.MOUTH_Y + (-0.0012 if upper else -0.0048)
     gum_y = edge_y + sign * 0.0105
     # cross-section: (height fraction from the edge to the gum, depth behind the front face)
     profile = ((1.15, 0.0035), (1.0, 0.0), (0.7, -0.0004), (0.25, 0.0), (0.0, 0.0009),
@@ -83,7 +85,7 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
 
 def build_tongue(style: Style) -> Part:
     # low behind the lower teeth, so their edge shows when the jaw drops
-    surface = ellipsoid((0.0, lm.MOUTH_Y - 0.0135, 0.048), (0.0165, 0.0062, 0.02))
+    surface = ellipsoid((0.0, landmarks.MOUTH_Y - 0.0135, 0.048), (0.0165, 0.0062, 0.02))
     part = grid_part(
         surface, np.linspace(-np.pi, np.pi, 17)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 9),
         color=style.tongue, material=Material.MOUTH, joint=0, wrap=True,

@@ -12,8 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.agent import eyes
-from app.agent import landmarks as lm
+from app.agent import eyes, landmarks
 from app.agent.model import AgentModel
 from app.agent.skeleton import (
     JOINT_INDEX,
@@ -54,9 +53,9 @@ class Pose:
 def jaw_angle(open_jaw: float) -> float:
     """Jaw rotation (rad) that lowers the lower lip's midpoint by ``open_jaw`` MNS-FAPU."""
     pivot = REST_POSITIONS[JOINT_INDEX["jaw"]]
-    lip_z = float(lm.skin_z(np.array(0.0), np.array(lm.MOUTH_Y)))
-    dy, dz = lm.MOUTH_Y - pivot[1], lip_z - pivot[2]
-    drop = max(open_jaw, 0.0) * lm.FAPU_METRES["MNS"]
+    lip_z = float(landmarks.skin_z(np.array(0.0), np.array(landmarks.MOUTH_Y)))
+    dy, dz = landmarks.MOUTH_Y - pivot[1], lip_z - pivot[2]
+    drop = max(open_jaw, 0.0) * landmarks.FAPU_METRES["MNS"]
     radius = np.hypot(dy, dz)
     # rotating (dy, dz) by a about x gives height dy·cos a − dz·sin a = R·cos(a + β)
     beta = np.arctan2(dz, dy)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 from app.errors import CommandError
@@ -38,9 +37,9 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.participants <= 1000:
         raise CommandError(f"--participants={args.participants} must be in 1..1000")
     if wants_window(args):
-        window_demo = _window_demo()
-        if window_demo is not None:
-            return int(window_demo(args.out))
+        from app.desktop.demo import run_window_demo
+
+        return run_window_demo(args.out)
     from app.demo.headless import run_headless
 
     started = time.perf_counter()
@@ -66,12 +65,3 @@ def run(args: argparse.Namespace) -> int:
 def wants_window(args: argparse.Namespace) -> bool:
     """The demo opens its window when there is a display and ``--headless`` was not given."""
     return not args.headless and bool(os.environ.get("DISPLAY"))
-
-
-def _window_demo() -> Callable[[Path], int] | None:
-    """The desktop demo's entry point, if the desktop program is installed."""
-    try:
-        from app.desktop.demo import run_window_demo
-    except ImportError:
-        return None
-    return run_window_demo

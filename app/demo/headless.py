@@ -92,7 +92,7 @@ def run_study(out: Path, participants: int = PARTICIPANTS) -> tuple[Path, Path]:
     from experiment.config import load_config
     from experiment.simulate import simulate_study
     from experiment.speech import SpeechCache
-    from experiment.storage import StudyDatabase, read_responses, write_responses_csv
+    from experiment.storage import StudyDatabase, response_rows, write_responses_csv
 
     config = load_config(STUDY)
     database = out / "study.db"
@@ -108,7 +108,7 @@ def run_study(out: Path, participants: int = PARTICIPANTS) -> tuple[Path, Path]:
             progress=lambda summary: bar.update(1),
         )
     responses = out / "responses.csv"
-    write_responses_csv(read_responses(database), responses)
+    write_responses_csv(response_rows(database), responses)
     return database, responses
 
 

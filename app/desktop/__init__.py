@@ -9,21 +9,21 @@ DesktopApp
 SessionRunner
     Drives :class:`experiment.session.Session` from the window: screens, speech, reactions,
     timers, the listener, the database.
-LiveAgent, Performance
+LiveAgent, Cue
     Idle motion plus the current performance, as a pose at any instant.
 """
 
 from app.desktop.app import DesktopApp
 from app.desktop.launch import DesktopOptions, DesktopResult, run_desktop
-from app.desktop.performer import LiveAgent, Performance
+from app.desktop.performer import Cue, LiveAgent
 from app.desktop.runner import SessionRunner
 
 __all__ = [
+    "Cue",
     "DesktopApp",
     "DesktopOptions",
     "DesktopResult",
     "LiveAgent",
-    "Performance",
     "SessionRunner",
     "run_desktop",
 ]

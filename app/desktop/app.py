@@ -8,7 +8,6 @@ the back buffer holds the finished frame.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -25,6 +24,7 @@ from app.desktop.screens import AGENT_SHARE, ScreenLayout, abort_confirmation, m
 from app.desktop.setup import SetupState, draw_setup
 from app.desktop.widgets import font, panel, wrapped
 from app.render.camera import Camera, preset
+from app.render.clock import Clock, WallClock
 from app.render.window import Window
 from experiment import session
 from experiment.speech import SpeechCache
@@ -64,6 +64,12 @@ class DesktopApp:
         End the session (goodbye) after this many trials instead of the plan's four.
     stand_in : callable or None
         Makes who tells the participant's riddles when the session starts without a microphone.
+    clock : Clock or None
+        The session's time, read once per frame for the idle motion and given to the session's
+        runner for its timers (default: the wall clock; tests may step it).
+    playback : Clock or None
+        Seconds into the agent's current cue (default: the sound's playback position,
+        ``setup.sound.clock``, so the face stays on the sound it hears).
     """
 
     def __init__(
@@ -77,6 +83,8 @@ class DesktopApp:
         redo: bool = False,
         max_trials: int | None = None,
         stand_in: StandInFactory | None = None,
+        clock: Clock | None = None,
+        playback: Clock | None = None,
     ) -> None:
         self.window, self.gui, self.setup, self.cache, self.redo = window, gui, setup, cache, redo
         self.max_trials, self.stand_in = max_trials, stand_in
@@ -88,7 +96,9 @@ class DesktopApp:
         self.asking_to_stop = False
         self.frames = 0
         self.frame = Frame()
-        self._origin = time.monotonic()
+        self.clock: Clock = clock if clock is not None else WallClock()
+        self.playback = playback
+        self._origin = self.clock.now()
         self._last = self._origin
         self._framing = 0.0
 
@@ -227,7 +237,8 @@ class DesktopApp:
         stand_in = self.stand_in(sound) if self.stand_in and sound.microphone is None else None
         self.runner = SessionRunner(
             setup.config, setup.db, plan, start_position=start, media=media,
-            sound=sound, agent=self.agent, stand_in=stand_in,
+            sound=sound, agent=self.agent, clock=self.clock, playback=self.playback,
+            stand_in=stand_in,
         )  # fmt: skip
         self.mode = "session"
         self.runner.begin()
@@ -253,7 +264,7 @@ class DesktopApp:
         return self.runner is not None and self.runner.screen is not None
 
     def _draw_agent(self) -> None:
-        now = time.monotonic()
+        now = self.clock.now()
         target = 1.0 if self._panel_shown() else 0.0
         # The agent glides aside for a panel (about a quarter second) instead of jumping.
         self._framing += (target - self._framing) * min(1.0, (now - self._last) * 10.0)

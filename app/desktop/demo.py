@@ -13,7 +13,6 @@ so the agent still laughs at the end of the answer, not on a timer.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -109,7 +108,7 @@ class GoodbyeCloser:
         runner = app.runner
         if runner is None or not runner.finished or app.asking_to_stop:
             return
-        now = time.monotonic()
+        now = app.clock.now()
         if self.finished_at is None:
             self.finished_at = now
         elif now - self.finished_at >= self.seconds:

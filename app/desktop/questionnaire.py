@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from app.desktop.fonts import Fonts
 from app.desktop.gui import Frame
-from app.desktop.screens import Layout, enter_pressed
+from app.desktop.screens import ScreenLayout, enter_pressed
 from app.desktop.widgets import MUTED, button, font, panel, vec2, vec4, wrapped
 from experiment.session import ShowQuestionnaire
 
@@ -100,7 +100,7 @@ def _item(frame: Frame, fonts: Fonts, state: QuestionnaireState, index: int) -> 
 
 
 def questionnaire(
-    frame: Frame, fonts: Fonts, layout: Layout, state: QuestionnaireState
+    frame: Frame, fonts: Fonts, layout: ScreenLayout, state: QuestionnaireState
 ) -> QuestionnaireInput:
     """Draw the questionnaire for one frame."""
     from imgui_bundle import imgui

@@ -10,22 +10,22 @@ the same command later resumes at the first unanswered trial. Without a micropho
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Protocol
 
 from app.desktop.media import Media, smiling
-from app.desktop.performer import LiveAgent, Performance
+from app.desktop.performer import Cue, LiveAgent
 from app.desktop.questionnaire import QuestionnaireState
 from app.desktop.sound import Sound
-from experiment import session as s
+from app.render.clock import Clock, WallClock
+from experiment import session
 from experiment.config import Riddle, StudyConfig
 from experiment.listener import Listener, TriggerReason
 from experiment.plan import Plan
 from experiment.storage import StudyDatabase
 
-Screen = s.ShowMessage | s.ShowRiddle | QuestionnaireState | None
+Screen = session.ShowMessage | session.ShowRiddle | QuestionnaireState | None
 """What the participant sees besides the agent (None: the agent alone)."""
 
 
@@ -56,8 +56,8 @@ StandInFactory = Callable[[Sound], StandIn]
 class _Playing:
     """The performance under way and the event its end sends."""
 
-    performance: Performance
-    finished: Callable[[float], s.Event]
+    cue: Cue
+    finished: Callable[[float], session.Event]
 
 
 class SessionRunner:
@@ -75,8 +75,10 @@ class SessionRunner:
         The performances, prepared beforehand.
     sound : Sound
     agent : LiveAgent
-    clock : callable
-        Monotonic seconds (injected so tests can run faster than the wall clock).
+    clock : Clock or None
+        The session's time: timers and the events' timestamps (default: the wall clock).
+    playback : Clock or None
+        Seconds into the cue playing (default: its sound's playback position, ``sound.clock``).
     stand_in : StandIn or None
         Tells the participant's riddles (when there is no microphone).
     """
@@ -91,13 +93,16 @@ class SessionRunner:
         media: Media,
         sound: Sound,
         agent: LiveAgent,
-        clock: Callable[[], float] = time.monotonic,
+        clock: Clock | None = None,
+        playback: Clock | None = None,
         stand_in: StandIn | None = None,
     ) -> None:
         self.config, self.db, self.plan, self.media = config, db, plan, media
-        self.sound, self.agent, self.clock, self.stand_in = sound, agent, clock, stand_in
+        self.sound, self.agent, self.stand_in = sound, agent, stand_in
+        self.clock: Clock = clock if clock is not None else WallClock()
+        self.playback: Clock = playback if playback is not None else sound.clock
         self.telling = False
-        self.machine = s.Session(config, plan, start_position=start_position)
+        self.machine = session.Session(config, plan, start_position=start_position)
         self.session_id = db.start_session(
             plan.participant, kind="desktop", start_position=start_position
         )
@@ -105,7 +110,7 @@ class SessionRunner:
         self.finished = False
         self.closed = False
         self.answers_saved = 0
-        self._origin = clock()
+        self._origin = self.clock.now()
         self._timer: float | None = None
         self._playing: _Playing | None = None
         self._listener: Listener | None = None
@@ -114,53 +119,53 @@ class SessionRunner:
     @property
     def t(self) -> float:
         """Session time (s) since this runner started."""
-        return self.clock() - self._origin
+        return self.clock.now() - self._origin
 
     @property
     def listening(self) -> bool:
         return self._listener is not None
 
     def begin(self) -> None:
-        self.send(s.Begin(self.t))
+        self.send(session.Begin(self.t))
 
-    def send(self, event: s.Event) -> None:
+    def send(self, event: session.Event) -> None:
         """Give the state machine one event and carry out what it asks for."""
         logged = len(self.machine.log)
         for action in self.machine.handle(event):
             self._carry_out(action)
         self.db.log(self.session_id, self.machine.log[logged:])
 
-    def _carry_out(self, action: s.Action) -> None:
-        if isinstance(action, s.ShowRiddle) and self.stand_in is not None:
+    def _carry_out(self, action: session.Action) -> None:
+        if isinstance(action, session.ShowRiddle) and self.stand_in is not None:
             self.screen = replace(action, instruction=self.stand_in.instruction)
-        elif isinstance(action, (s.ShowMessage, s.ShowRiddle)):
+        elif isinstance(action, (session.ShowMessage, session.ShowRiddle)):
             self.screen = action
-        elif isinstance(action, (s.HideMessage, s.HideRiddle)):
+        elif isinstance(action, (session.HideMessage, session.HideRiddle)):
             self.screen = None
-        elif isinstance(action, s.ShowQuestionnaire):
+        elif isinstance(action, session.ShowQuestionnaire):
             self.screen = QuestionnaireState(action)
-        elif isinstance(action, s.Say):
+        elif isinstance(action, session.Say):
             speech = self.media.speech[(action.riddle, action.part)]
-            self._perform(speech, s.SpeechFinished)
-        elif isinstance(action, s.Wait):
+            self._perform(speech, session.SpeechFinished)
+        elif isinstance(action, session.Wait):
             self._timer = self.t + action.seconds
-        elif isinstance(action, s.StartListening):
+        elif isinstance(action, session.StartListening):
             self._start_listening()
-        elif isinstance(action, s.StopListening):
+        elif isinstance(action, session.StopListening):
             self._listener = None
             self._stop_telling()
-        elif isinstance(action, s.PlayReaction):
-            self._perform(self._reaction(action), s.ReactionFinished)
-        elif isinstance(action, s.SaveAnswer):
+        elif isinstance(action, session.PlayReaction):
+            self._perform(self._reaction(action), session.ReactionFinished)
+        elif isinstance(action, session.SaveAnswer):
             trial = self.plan.trials[action.position - 1]
             self.db.save_answer(
                 self.session_id, self.plan.participant, trial,
                 item=action.item, rating=action.rating, rt_s=action.rt_s,
             )  # fmt: skip
             self.answers_saved += 1
-        elif isinstance(action, s.TrialDone):
+        elif isinstance(action, session.TrialDone):
             self.db.finish_trial(self.plan.participant, action.position)
-        elif isinstance(action, s.SessionDone):
+        elif isinstance(action, session.SessionDone):
             self.close(completed=True)
 
     def _start_listening(self) -> None:
@@ -177,30 +182,30 @@ class SessionRunner:
             self.stand_in.stop()
         self.telling = False
 
-    def _reaction(self, action: s.PlayReaction) -> Performance:
+    def _reaction(self, action: session.PlayReaction) -> Cue:
         if action.kind == "laugh" and action.laugh is not None:
             return self.media.laughs[action.laugh]
         if action.kind == "amused_smile":
             return self.media.amused_smile
         return smiling(action.duration_s or self.config.agent.smile_s, kind="polite")
 
-    def _perform(self, performance: Performance, finished: Callable[[float], s.Event]) -> None:
-        self.sound.play(performance.sound)
-        self.agent.start(performance)
-        self._playing = _Playing(performance, finished)
+    def _perform(self, cue: Cue, finished: Callable[[float], session.Event]) -> None:
+        self.sound.play(cue.sound)
+        self.agent.start(cue)
+        self._playing = _Playing(cue, finished)
 
     def performance_time(self) -> float:
         """Seconds into the current performance (its sound's playback position)."""
-        return self.sound.position() if self._playing is not None else 0.0
+        return self.playback.now() if self._playing is not None else 0.0
 
     def update(self) -> None:
-        """Once per frame: timers, the end of a performance, the microphone."""
+        """Once per frame: timers, the end of a cue, the microphone."""
         now = self.t
         if self._timer is not None and now >= self._timer:
             self._timer = None
-            self.send(s.TimerElapsed(now))
+            self.send(session.TimerElapsed(now))
         playing = self._playing
-        if playing is not None and self.sound.position() >= playing.performance.duration:
+        if playing is not None and self.playback.now() >= playing.cue.duration:
             self._playing = None
             self.agent.start(None)
             self.send(playing.finished(now))
@@ -227,7 +232,7 @@ class SessionRunner:
         latency = None
         if trigger is not None and trigger.speech_end_s is not None:
             latency = trigger.time_s - trigger.speech_end_s
-        self.send(s.Triggered(now, reason, latency, listener.segments))
+        self.send(session.Triggered(now, reason, latency, listener.segments))
 
     def react_now(self) -> None:
         """The experimenter's key: the agent reacts now (while it listens)."""
@@ -238,13 +243,13 @@ class SessionRunner:
     def skip(self) -> None:
         """The experimenter's key: no reaction, straight to the questionnaire."""
         if self._listener is not None:
-            self.send(s.Skip(self.t))
+            self.send(session.Skip(self.t))
 
     def answer(self, item: str, rating: int) -> None:
-        self.send(s.Answered(self.t, item, rating))
+        self.send(session.Answered(self.t, item, rating))
 
     def ok(self) -> None:
-        self.send(s.Ok(self.t))
+        self.send(session.Ok(self.t))
 
     def close(self, *, completed: bool) -> None:
         """End the session row (completed: the participant has finished the study)."""

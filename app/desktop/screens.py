@@ -20,7 +20,7 @@ AGENT_SHARE = 0.40
 
 
 @dataclass(frozen=True, slots=True)
-class Layout:
+class ScreenLayout:
     """Where the agent and the panels go in a window of ``size`` pixels."""
 
     size: tuple[int, int]
@@ -42,7 +42,7 @@ def enter_pressed() -> bool:
     )
 
 
-def message(frame: Frame, fonts: Fonts, layout: Layout, text: str, ok: str | None) -> bool:
+def message(frame: Frame, fonts: Fonts, layout: ScreenLayout, text: str, ok: str | None) -> bool:
     """A message with an OK button (welcome, instruction) or without (goodbye); True on OK."""
     from imgui_bundle import imgui
 
@@ -59,7 +59,7 @@ def message(frame: Frame, fonts: Fonts, layout: Layout, text: str, ok: str | Non
     return clicked or enter_pressed()
 
 
-def riddle_card(frame: Frame, fonts: Fonts, layout: Layout, card: ShowRiddle) -> bool:
+def riddle_card(frame: Frame, fonts: Fonts, layout: ScreenLayout, card: ShowRiddle) -> bool:
     """The riddle the participant will tell: the instruction, its two lines, OK."""
     from imgui_bundle import imgui
 
@@ -83,7 +83,7 @@ AbortChoice = Literal["abort", "continue"]
 
 
 def abort_confirmation(
-    frame: Frame, fonts: Fonts, layout: Layout, answered: int
+    frame: Frame, fonts: Fonts, layout: ScreenLayout, answered: int
 ) -> AbortChoice | None:
     """The experimenter's "stop here?" question; the answers given so far are kept."""
     from imgui_bundle import imgui

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from app.desktop.fonts import Fonts
 from app.desktop.gui import Frame
-from app.desktop.screens import Layout, enter_pressed
+from app.desktop.screens import ScreenLayout, enter_pressed
 from app.desktop.sound import Sound, check_tone, device_names
 from app.desktop.widgets import GOOD, MUTED, WARNING, button, font, panel, vec2, wrapped
 from experiment.config import StudyConfig, load_config
@@ -135,7 +135,7 @@ def _devices(frame: Frame, state: SetupState) -> None:
             wrapped(problem, color=WARNING)
 
 
-def draw_setup(frame: Frame, fonts: Fonts, layout: Layout, state: SetupState) -> bool:
+def draw_setup(frame: Frame, fonts: Fonts, layout: ScreenLayout, state: SetupState) -> bool:
     """One frame of the setup screen; True when the experimenter starts the session."""
     from imgui_bundle import imgui
 

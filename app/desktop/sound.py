@@ -13,11 +13,12 @@ playback, through a :class:`RecordedMicrophone`.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any, Literal
 
 import numpy as np
 
+from app.render.clock import Clock
 from experiment.audio_io import AudioInput, AudioOutput
 from experiment.errors import ExperimentError
 from experiment.listener import SAMPLE_RATE
@@ -58,12 +59,12 @@ class RecordedMicrophone:
         16 kHz little-endian int16 mono, the listener's format.
     frame_ms : int
         Length of the frames given.
-    clock : callable
+    clock : Clock
         Seconds of the recording heard so far (its playback position, so the listener hears
         what the room hears when it hears it).
     """
 
-    def __init__(self, pcm: bytes, *, frame_ms: int, clock: Callable[[], float]) -> None:
+    def __init__(self, pcm: bytes, *, frame_ms: int, clock: Clock) -> None:
         self.frame_samples = SAMPLE_RATE * frame_ms // 1000
         self._frame_s = frame_ms / 1000.0
         self._pcm, self._clock = pcm, clock
@@ -71,7 +72,7 @@ class RecordedMicrophone:
         self._silence = bytes(self.frame_samples * 2)
 
     def _due(self) -> int:
-        return max(0, int(self._clock() / self._frame_s) - self._given)
+        return max(0, int(self._clock.now() / self._frame_s) - self._given)
 
     def _frame(self, index: int) -> bytes:
         size = self.frame_samples * 2
@@ -97,8 +98,21 @@ class RecordedMicrophone:
         """Nothing to release (the interface of a real microphone)."""
 
 
+class PlaybackClock:
+    """:meth:`Sound.position` as a :class:`~app.render.clock.Clock`: the animation's time is
+    the playback position of the sound the agent is making."""
+
+    def __init__(self, sound: Sound) -> None:
+        self._sound = sound
+
+    def now(self) -> float:
+        return self._sound.position()
+
+
 class Sound:
     """Output and microphone streams, reopened when the experimenter picks other devices.
+
+    :attr:`clock` is the playback position as a :class:`~app.render.clock.Clock`.
 
     Parameters
     ----------
@@ -123,6 +137,7 @@ class Sound:
         self._duration = 0.0
         self._played_at = 0.0
         self._telling = False
+        self.clock: Clock = PlaybackClock(self)
         self.open_output(output_device)
         self.open_input(input_device)
 
@@ -183,7 +198,7 @@ class Sound:
         """
         self.play(samples)
         self._telling = True
-        self.microphone = RecordedMicrophone(pcm, frame_ms=self.frame_ms, clock=self.position)
+        self.microphone = RecordedMicrophone(pcm, frame_ms=self.frame_ms, clock=self.clock)
 
     def stop_telling(self) -> None:
         """Back to no microphone after :meth:`tell` (the agent's next sound replaces the tail)."""

@@ -14,7 +14,7 @@ from typing import Final, Literal
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.mesh import Material, Mesh
 
 Pass = Literal["eye", "skin", "plain"]
@@ -57,7 +57,7 @@ class Batch:
 
 
 @dataclass(frozen=True, slots=True)
-class Layout:
+class DrawBatches:
     """The mesh reordered for drawing.
 
     Parameters
@@ -83,9 +83,9 @@ def lip_borders(aux: np.ndarray) -> np.ndarray:
     the head (flag -1) never.
     """
     flag, x, y = aux[:, 0], np.abs(aux[:, 1]), aux[:, 2]
-    upper = np.where(x <= lm.MOUTH_HALF_WIDTH + 0.001, lm.upper_lip_border(x), -0.001)
-    lower = np.where(x <= lm.MOUTH_HALF_WIDTH, lm.lower_lip_border(x), -0.001)
-    result = np.stack([y - lm.MOUTH_Y, upper, lower], axis=-1)
+    upper = np.where(x <= landmarks.MOUTH_HALF_WIDTH + 0.001, landmarks.upper_lip_border(x), -0.001)
+    lower = np.where(x <= landmarks.MOUTH_HALF_WIDTH, landmarks.lower_lip_border(x), -0.001)
+    result = np.stack([y - landmarks.MOUTH_Y, upper, lower], axis=-1)
     # small values: with MSAA a pixel's centre may lie outside its triangle, and a steep
     # extrapolated border would speckle the cheeks with red
     result[flag > 0, 1:] = 0.02
@@ -113,7 +113,7 @@ def _part_of_triangle(mesh: Mesh) -> np.ndarray:
     return np.searchsorted(starts, mesh.triangles[:, 0], side="right") - 1
 
 
-def layout(mesh: Mesh, unculled_vertices: np.ndarray | None = None) -> Layout:
+def draw_batches(mesh: Mesh, unculled_vertices: np.ndarray | None = None) -> DrawBatches:
     """Order the mesh into batches.
 
     Parameters
@@ -142,4 +142,4 @@ def layout(mesh: Mesh, unculled_vertices: np.ndarray | None = None) -> Layout:
             first += 3 * len(chosen)
     order = np.arange(mesh.n_vertices)
     indices = np.concatenate(triangles).reshape(-1).astype(np.int32)
-    return Layout(order, indices, tuple(batches))
+    return DrawBatches(order, indices, tuple(batches))

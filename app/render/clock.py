@@ -1,5 +1,10 @@
-"""Clocks the window's main loop asks for the time: the sound's playback position in the app,
-a stepped clock in tests."""
+"""The one clock protocol: what a main loop asks for the time.
+
+Implementations: :class:`AudioClock` (``laughlab play``: the position of the sound it plays),
+:class:`WallClock` (no sound; the desktop's session time), :class:`SteppedClock` (a fixed step
+per call, for tests) and the desktop's :class:`app.desktop.sound.PlaybackClock` (the position of
+the sound the agent is making).
+"""
 
 from __future__ import annotations
 

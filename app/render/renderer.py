@@ -87,13 +87,15 @@ class Renderer:
         inner = np.zeros(mesh.n_vertices, dtype=bool)
         head = mesh.part("head")
         inner[head] = mesh.aux[head, 0] > 0
-        self.layout = batches.layout(mesh, inner)
+        self.draw_batches = batches.draw_batches(mesh, inner)
         self.programs = {
             name: load_program(ctx, "agent", (f"{name.upper()}_PASS",)) for name in batches.PASSES
         }
         self.background = load_program(ctx, "background")
-        self._deformation = FaceDeformation(model, self.layout.order)
-        self._vertices = np.hstack([mesh.positions, mesh.normals]).astype("f4")[self.layout.order]
+        self._deformation = FaceDeformation(model, self.draw_batches.order)
+        self._vertices = np.hstack([mesh.positions, mesh.normals]).astype("f4")[
+            self.draw_batches.order
+        ]
         self._matrices = np.zeros((MAX_JOINTS, 4, 4), dtype="f4")
         self._dynamic = ctx.buffer(self._vertices.tobytes(), dynamic=True)
         self._static, self._indices = self._upload_static()
@@ -113,8 +115,10 @@ class Renderer:
                 batches.shading(mesh),
                 mesh.occlusion[:, None],
             ]
-        ).astype("f4")[self.layout.order]
-        return self.ctx.buffer(floats.tobytes()), self.ctx.buffer(self.layout.indices.tobytes())
+        ).astype("f4")[self.draw_batches.order]
+        return self.ctx.buffer(floats.tobytes()), self.ctx.buffer(
+            self.draw_batches.indices.tobytes()
+        )
 
     def _vertex_array(self, program: moderngl.Program) -> moderngl.VertexArray:
         return self.ctx.vertex_array(
@@ -189,7 +193,7 @@ class Renderer:
             ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.front_face = "cw" if flip_y else "ccw"
-        for batch in self.layout.batches:
+        for batch in self.draw_batches.batches:
             if batch.cull:
                 ctx.enable(moderngl.CULL_FACE)
             else:

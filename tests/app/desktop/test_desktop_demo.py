@@ -20,14 +20,14 @@ import numpy as np
 import pytest
 from test_desktop_session import Participant, save_png
 
-from app.commands.demo import _window_demo, wants_window
+from app.commands.demo import wants_window
 from app.desktop import DesktopApp
 from app.desktop.demo import DATABASE, DEMO_STUDY, RecordedParticipant, run_window_demo
-from experiment import session as s
+from experiment import session
 from experiment.config import load_config
 from experiment.design import ITEMS
 from experiment.speech import SpeechCache
-from experiment.storage import read_responses
+from experiment.storage import response_rows
 
 LAUGHLAB = Path(sys.executable).parent / "laughlab"
 
@@ -67,7 +67,7 @@ def check_caption(image: np.ndarray) -> None:
     assert (caption.max(axis=2) < 90).mean() > 0.004, "no caption under the agent"
 
 
-def events(app: DesktopApp) -> list[s.LogEntry]:
+def events(app: DesktopApp) -> list[session.LogEntry]:
     assert app.runner is not None
     return [entry for entry in app.runner.machine.log if entry.kind != "ignored"]
 
@@ -87,7 +87,7 @@ def test_demo_without_microphone_runs_to_its_end(
     assert app is not None
     assert app.mode == "closed"
     assert app.outcome == "completed"
-    rows = read_responses(out / DATABASE)
+    rows = response_rows(out / DATABASE)
     expected = [(p, c, item) for p, c in ((1, "SL"), (2, "LL")) for item in ITEMS]
     assert [(row[5], row[1], row[2]) for row in rows] == expected
     assert all(row[3] == user.given[(row[5], row[2])] for row in rows)
@@ -97,7 +97,7 @@ def test_demo_without_microphone_runs_to_its_end(
     assert isinstance(runner.stand_in, RecordedParticipant)
     (told,) = runner.stand_in.told
     log = events(app)
-    (trigger,) = [e.what for e in log if isinstance(e.what, s.Triggered)]
+    (trigger,) = [e.what for e in log if isinstance(e.what, session.Triggered)]
     assert trigger.reason == "answer_end"
     assert trigger.latency_s is not None
     assert len(trigger.segments) >= 2
@@ -105,9 +105,9 @@ def test_demo_without_microphone_runs_to_its_end(
     assert fired_at > told.answer_end_s
     assert trigger.segments[-1][0] > told.answer_start_s - 0.2  # the answer, heard as such
     after = log[[e.what for e in log].index(trigger) :]
-    laughs = [e.what for e in after if isinstance(e.what, s.PlayReaction)]
+    laughs = [e.what for e in after if isinstance(e.what, session.PlayReaction)]
     assert [(r.kind, r.laugh) for r in laughs] == [("laugh", config.agent.listens_laugh)]
-    assert any(isinstance(e.what, s.ReactionFinished) for e in after)
+    assert any(isinstance(e.what, session.ReactionFinished) for e in after)
     assert user.telling_shot
     assert "riddle-card" in user.seen
     assert "goodbye" in user.seen
@@ -129,7 +129,6 @@ def test_window_only_with_a_display_and_not_headless(
     else:
         monkeypatch.setenv("DISPLAY", display_name)
     assert wants_window(argparse.Namespace(headless=headless)) is window
-    assert _window_demo() is run_window_demo
 
 
 def test_demo_help_names_both_modes() -> None:

@@ -21,11 +21,11 @@ import pytest
 from app.desktop import DesktopApp, DesktopOptions, run_desktop
 from app.desktop.questionnaire import QuestionnaireState
 from app.desktop.screens import AGENT_SHARE
-from experiment import session as s
+from experiment import session
 from experiment.config import StudyConfig, load_config
 from experiment.design import ITEMS
 from experiment.speech import SpeechCache
-from experiment.storage import read_responses
+from experiment.storage import response_rows
 
 pytestmark = pytest.mark.slow
 
@@ -41,9 +41,9 @@ def screen_name(app: DesktopApp) -> str:
         return app.mode
     runner = app.runner
     screen = runner.screen
-    if isinstance(screen, s.ShowMessage):
+    if isinstance(screen, session.ShowMessage):
         return screen.kind
-    if isinstance(screen, s.ShowRiddle):
+    if isinstance(screen, session.ShowRiddle):
         return "riddle-card"
     if isinstance(screen, QuestionnaireState):
         return "questionnaire"
@@ -76,7 +76,7 @@ class Participant:
         settled = app.frames - self.since
         if name in ("speaking", "reaction") and app.runner is not None:
             # the agent mid-sentence or mid-laugh, not at the first frame of it
-            playing = app.runner.agent.performance
+            playing = app.runner.agent.cue
             if playing is not None and name == "reaction":
                 name = "reaction-laugh" if playing.sound is not None else "reaction-smile"
             ready = playing is not None and app.runner.performance_time() > 0.6
@@ -219,13 +219,13 @@ def test_whole_session_with_a_stop_and_a_resume(
     shots = tmp_path / "shots"
     first = Participant(quick_config, speech_cache, shots, stop_at=(2, 4))
     assert run_participant(quick_config, db, first, speech_folder) == "aborted"
-    rows = read_responses(db)
+    rows = response_rows(db)
     assert len(rows) == 9 + 4
     assert {row[5] for row in rows} == {1, 2}
 
     second = Participant(quick_config, speech_cache, shots)
     assert run_participant(quick_config, db, second, speech_folder) == "completed"
-    rows = read_responses(db)
+    rows = response_rows(db)
     assert len(rows) == 36
     conditions = ("SS", "LS", "SL", "LL")  # participant #1 gets order 1
     expected = [(p, conditions[p - 1], item) for p in range(1, 5) for item in ITEMS]

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.agent import faps
-from app.agent import landmarks as lm
+from app.agent import faps, landmarks
 from app.agent.model import AgentModel
 from app.agent.pose import PoseTrack, jaw_angle, pose_from_values, posed_positions
 from app.agent.skeleton import JOINT_INDEX, REST_POSITIONS, rotation_x
@@ -17,7 +16,7 @@ def _lower_lip_midpoint(model: AgentModel) -> int:
     mesh = model.mesh
     head = np.arange(*mesh.parts["head"])
     on_jaw = (mesh.joints[head, 1] == JOINT_INDEX["jaw"]) & (mesh.weights[head, 1] == 1.0)
-    rim = head[on_jaw & (np.abs(mesh.positions[head, 1] - lm.MOUTH_Y) < 1e-9)]
+    rim = head[on_jaw & (np.abs(mesh.positions[head, 1] - landmarks.MOUTH_Y) < 1e-9)]
     return int(rim[np.argmin(np.abs(mesh.positions[rim, 0]))])
 
 
@@ -35,7 +34,7 @@ def test_open_jaw_lowers_the_lower_lip_by_its_fapu(model: AgentModel, open_jaw: 
     vertex = _lower_lip_midpoint(model)
     neutral = posed_positions(model, pose_from_values(model, {}))[vertex]
     opened = posed_positions(model, pose_from_values(model, {"open_jaw": open_jaw}))[vertex]
-    expected = open_jaw * lm.FAPU_METRES["MNS"]
+    expected = open_jaw * landmarks.FAPU_METRES["MNS"]
     # float32 matrices, as on the GPU: exact to a micrometre
     assert neutral[1] - opened[1] == pytest.approx(expected, abs=1e-6)
 
@@ -44,7 +43,7 @@ def test_lip_faps_move_by_their_fapu(model: AgentModel) -> None:
     vertex = _lower_lip_midpoint(model)
     rest = model.mesh.positions[vertex]
     raised = posed_positions(model, pose_from_values(model, {"raise_b_midlip": 200.0}))[vertex]
-    assert raised[1] - rest[1] == pytest.approx(200 * lm.FAPU_METRES["MNS"], rel=0.02)
+    assert raised[1] - rest[1] == pytest.approx(200 * landmarks.FAPU_METRES["MNS"], rel=0.02)
     upper_only = posed_positions(model, pose_from_values(model, {"lower_t_midlip": 200.0}))
     assert upper_only[vertex] == pytest.approx(rest)
 
@@ -55,7 +54,7 @@ def test_blink_closes_the_eyelids(model: AgentModel) -> None:
     def edges(values: dict[str, float]) -> tuple[float, float]:
         posed = posed_positions(model, pose_from_values(model, values))
         upper, lower = posed[mesh.part("l_upper_lid")], posed[mesh.part("l_lower_lid")]
-        front = lambda points: points[np.abs(points[:, 0] - lm.EYE_X) < 0.002]  # noqa: E731
+        front = lambda points: points[np.abs(points[:, 0] - landmarks.EYE_X) < 0.002]  # noqa: E731
         return float(front(upper)[:, 1].min()), float(front(lower)[:, 1].max())
 
     open_upper, open_lower = edges({})
@@ -100,7 +99,7 @@ def test_inner_and_outer_lip_faps_move_the_lips_once(model: AgentModel) -> None:
     rest = model.mesh.positions[vertex]
     both = {"raise_b_midlip": 200.0, "raise_b_midlip_o": 200.0}
     raised = posed_positions(model, pose_from_values(model, both))[vertex]
-    assert raised[1] - rest[1] == pytest.approx(200 * lm.FAPU_METRES["MNS"], rel=0.02)
+    assert raised[1] - rest[1] == pytest.approx(200 * landmarks.FAPU_METRES["MNS"], rel=0.02)
     outer_only = posed_positions(model, pose_from_values(model, {"raise_b_midlip_o": 200.0}))
     assert outer_only[vertex] == pytest.approx(rest)  # the mouth line is the inner contour
 
@@ -108,14 +107,14 @@ def test_inner_and_outer_lip_faps_move_the_lips_once(model: AgentModel) -> None:
 def test_a_smile_raises_the_corners_and_the_cheeks(model: AgentModel) -> None:
     mesh = model.mesh
     head = np.arange(*mesh.parts["head"])
-    on_line = head[np.abs(mesh.positions[head, 1] - lm.MOUTH_Y) < 1e-9]
+    on_line = head[np.abs(mesh.positions[head, 1] - landmarks.MOUTH_Y) < 1e-9]
     front = on_line[mesh.positions[on_line, 2] > 0.05]
-    corner = front[np.argmin(np.abs(mesh.positions[front, 0] - lm.MOUTH_HALF_WIDTH))]
+    corner = front[np.argmin(np.abs(mesh.positions[front, 0] - landmarks.MOUTH_HALF_WIDTH))]
     smile = {"raise_l_cornerlip": 150.0, "raise_l_cornerlip_o": 150.0}
     posed = posed_positions(model, pose_from_values(model, smile))
     lift = posed[corner, 1] - mesh.positions[corner, 1]
     # up by the smile gain times the FAPU amount (the cheek it carries adds a little)
-    expected = 150 * lm.FAPU_METRES["MNS"] * faps.SMILE_GAIN
+    expected = 150 * landmarks.FAPU_METRES["MNS"] * faps.SMILE_GAIN
     assert expected * 0.9 < lift < expected * 1.4
     assert posed[corner, 2] < mesh.positions[corner, 2]  # and back, around the teeth
     # the cheek beside the nasolabial fold bunches forward; the right side stays still

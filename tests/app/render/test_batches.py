@@ -4,20 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.model import AgentModel
 from app.render import batches
 
 
 def test_every_triangle_is_drawn_once(model: AgentModel) -> None:
     mesh = model.mesh
-    layout = batches.layout(mesh)
-    drawn = np.sort(np.sort(layout.indices.reshape(-1, 3), axis=1), axis=0)
+    drawn_batches = batches.draw_batches(mesh)
+    drawn = np.sort(np.sort(drawn_batches.indices.reshape(-1, 3), axis=1), axis=0)
     expected = np.sort(np.sort(mesh.triangles, axis=1), axis=0)
     np.testing.assert_array_equal(drawn, expected)
-    ends = [batch.first + batch.count for batch in layout.batches]
-    assert [batch.first for batch in layout.batches] == [0, *ends[:-1]]
-    assert ends[-1] == len(layout.indices)
+    ends = [batch.first + batch.count for batch in drawn_batches.batches]
+    assert [batch.first for batch in drawn_batches.batches] == [0, *ends[:-1]]
+    assert ends[-1] == len(drawn_batches.indices)
 
 
 def test_inner_lips_are_never_culled(model: AgentModel) -> None:
@@ -25,9 +25,9 @@ def test_inner_lips_are_never_culled(model: AgentModel) -> None:
     head = mesh.part("head")
     inner = np.zeros(mesh.n_vertices, dtype=bool)
     inner[head] = mesh.aux[head, 0] > 0
-    layout = batches.layout(mesh, inner)
-    for batch in layout.batches:
-        triangles = layout.indices[batch.first : batch.first + batch.count].reshape(-1, 3)
+    drawn_batches = batches.draw_batches(mesh, inner)
+    for batch in drawn_batches.batches:
+        triangles = drawn_batches.indices[batch.first : batch.first + batch.count].reshape(-1, 3)
         if batch.cull:
             assert not inner[triangles].any()
 
@@ -37,11 +37,11 @@ def test_lip_borders_follow_the_vermilion() -> None:
     # back of the head
     aux = np.array(
         [
-            [0.0, 0.004, lm.MOUTH_Y + 0.004],
-            [0.0, 0.004, lm.MOUTH_Y + 0.012],
-            [0.0, -0.01, lm.MOUTH_Y - 0.005],
-            [1.0, 0.0, lm.MOUTH_Y],
-            [-1.0, 0.004, lm.MOUTH_Y],
+            [0.0, 0.004, landmarks.MOUTH_Y + 0.004],
+            [0.0, 0.004, landmarks.MOUTH_Y + 0.012],
+            [0.0, -0.01, landmarks.MOUTH_Y - 0.005],
+            [1.0, 0.0, landmarks.MOUTH_Y],
+            [-1.0, 0.004, landmarks.MOUTH_Y],
         ]
     )
     borders = batches.lip_borders(aux)

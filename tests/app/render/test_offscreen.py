@@ -6,7 +6,7 @@ import moderngl
 import numpy as np
 import pytest
 
-from app.agent import landmarks as lm
+from app.agent import landmarks
 from app.agent.model import AgentModel
 from app.agent.pose import pose_from_values
 from app.render import batches
@@ -37,7 +37,7 @@ def test_laugh_differs_in_the_mouth_not_the_background(
     neutral = offscreen.render(pose_from_values(model, {}), camera).astype(int)
     laugh = offscreen.render(pose_from_values(model, LAUGH), camera).astype(int)
     changed = np.abs(laugh - neutral).sum(axis=2) > 30
-    column, row = _screen(np.array([0.0, lm.MOUTH_Y - 0.004, 0.09]), offscreen.size)
+    column, row = _screen(np.array([0.0, landmarks.MOUTH_Y - 0.004, 0.09]), offscreen.size)
     mouth = changed[row - 4 : row + 5, column - 8 : column + 9]
     assert mouth.mean() > 0.3
     for corner in (changed[:20, :40], changed[:20, -40:], changed[-20:, :20], changed[-20:, -20:]):
@@ -56,7 +56,7 @@ def test_rendering_is_deterministic(model: AgentModel, offscreen: OffscreenRende
 
 def test_a_blink_hides_the_iris(model: AgentModel, offscreen: OffscreenRenderer) -> None:
     camera = preset("front")
-    column, row = _screen(np.array([lm.EYE_X, lm.EYE_Y, 0.07]), offscreen.size)
+    column, row = _screen(np.array([landmarks.EYE_X, landmarks.EYE_Y, 0.07]), offscreen.size)
     window = (slice(row - 2, row + 3), slice(column - 2, column + 3))
     open_eye = offscreen.render(pose_from_values(model, {}), camera)[window].astype(int)
     closed = {"close_t_l_eyelid": 1024.0, "close_b_l_eyelid": 1024.0}
