@@ -1,12 +1,19 @@
 """Reading and validating study responses: the tidy CSV or a study SQLite database.
 
 A study database holds a table or view named ``responses`` with the tidy columns (see
-:mod:`analysis`); both sources are validated by :func:`validate_responses`.
+:mod:`analysis`); both sources are validated by :func:`validate_responses`. A database is
+opened read-only wherever it lies: any file name (its URI is escaped), a read-only folder or
+medium (see :func:`_read_only`). This module keeps its own few lines of SQLite opening rather
+than importing :mod:`experiment`'s: the analysis depends on no other package of the project.
 """
 
 from __future__ import annotations
 
+import contextlib
+import shutil
 import sqlite3
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -68,11 +75,65 @@ def _read_csv(path: Path) -> pd.DataFrame:
         raise AnalysisError(f"{path}: not a readable CSV file ({detail})") from None
 
 
-def _read_database(path: Path) -> pd.DataFrame:
+def sqlite_uri(path: Path, **parameters: str) -> str:
+    """A ``file:`` URI naming ``path`` exactly (``#``, ``?``, ``%`` and spaces escaped)."""
+    query = "&".join(f"{key}={value}" for key, value in parameters.items())
+    return f"{path.absolute().as_uri()}?{query}"
+
+
+@contextlib.contextmanager
+def _read_only(path: Path) -> Iterator[sqlite3.Connection]:
+    """Open a database for reading only, also in a read-only folder or medium.
+
+    ``mode=ro`` first. A WAL database whose ``-shm`` file is missing cannot be opened that way
+    in a folder SQLite may not write: without a ``-wal`` file it is opened ``immutable``;
+    with one, the database and its ``-wal`` are copied to a private temporary folder and read
+    there, so no committed answer is missed.
+    """
+    connection = None
     try:
-        connection = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    except sqlite3.Error as error:
-        raise AnalysisError(f"{path}: cannot open the study database ({error})") from None
+        connection = sqlite3.connect(sqlite_uri(path, mode="ro"), uri=True, timeout=5.0)
+        connection.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()
+    except sqlite3.OperationalError as error:
+        if connection is not None:
+            connection.close()
+        if Path(f"{path}-shm").exists() or "locked" in str(error):
+            raise AnalysisError(f"{path}: cannot open the study database ({error})") from None
+    except sqlite3.DatabaseError as error:
+        if connection is not None:
+            connection.close()
+        raise AnalysisError(f"{path}: cannot read the study database ({error})") from None
+    else:
+        try:
+            yield connection
+        finally:
+            connection.close()
+        return
+    wal = Path(f"{path}-wal")
+    if not wal.exists() or wal.stat().st_size == 0:
+        connection = sqlite3.connect(sqlite_uri(path, mode="ro", immutable="1"), uri=True)
+        try:
+            yield connection
+        finally:
+            connection.close()
+        return
+    with tempfile.TemporaryDirectory(prefix="laughlab-analysis-") as folder:
+        copy = Path(folder) / "study.db"
+        shutil.copyfile(path, copy)
+        shutil.copyfile(wal, Path(f"{copy}-wal"))
+        connection = sqlite3.connect(copy)
+        try:
+            yield connection
+        finally:
+            connection.close()
+
+
+def _read_database(path: Path) -> pd.DataFrame:
+    with _read_only(path) as connection:
+        return _read_responses_table(path, connection)
+
+
+def _read_responses_table(path: Path, connection: sqlite3.Connection) -> pd.DataFrame:
     try:
         names = [
             row[0]
@@ -88,8 +149,6 @@ def _read_database(path: Path) -> pd.DataFrame:
         frame = pd.read_sql_query(f"SELECT * FROM {RESPONSES_TABLE}", connection)
     except (sqlite3.Error, pd.errors.DatabaseError) as error:
         raise AnalysisError(f"{path}: cannot read the study database ({error})") from None
-    finally:
-        connection.close()
     frame.index = pd.RangeIndex(1, len(frame) + 1)
     return frame
 

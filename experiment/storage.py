@@ -323,8 +323,17 @@ class StudyDatabase:
         db = self.connection
         check = self._read(lambda c: c.execute("PRAGMA quick_check").fetchall())
         if not check or check[0][0] != "ok":
-            shown = "; ".join(str(row[0]) for row in check[:3]) or "no answer"
-            raise ExperimentError(f"{self.path}: the study database is damaged ({shown})")
+            problems = [
+                line.strip()
+                for row in check
+                for line in str(row[0]).splitlines()
+                if line.strip() and not line.startswith("***")
+            ] or ["no answer from SQLite's check"]
+            more = f" and {len(problems) - 2} more" if len(problems) > 2 else ""
+            raise ExperimentError(
+                f"{self.path}: the study database is damaged ({'; '.join(problems[:2])}{more});"
+                " restore it from a backup"
+            )
         tables = self._read(lambda c: {r[0] for r in c.execute("SELECT name FROM sqlite_master")})
         if not tables:
             raise ExperimentError(

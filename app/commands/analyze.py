@@ -1,11 +1,16 @@
-"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--json]``: Table 1 and the full report."""
+"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--mixed] [--json]``: Table 1, report."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from analysis import StudyAnalysis
 
 POSTHOC_CHOICES = ("tukey-mv", "tukey-pooled", "holm", "tukey-independent")
 """The post-hoc methods of :mod:`analysis` (repeated here so that ``--help`` stays instant)."""
@@ -37,19 +42,59 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="Table 1's items, comma-separated (default: agent_liking,stiff,warm,boring,"
         "amusing,cold)",
     )
+    parser.add_argument(
+        "--mixed",
+        action="store_true",
+        help="also fit per item the linear mixed model (lme4/lmerTest) and the cumulative link "
+        "mixed model (ordinal::clmm) with participants and riddles as random effects; the data "
+        "need a 'riddle' column",
+    )
     parser.add_argument("--json", action="store_true", help="print the results as one JSON object")
     parser.set_defaults(func=run)
 
 
+def quiet_matplotlib() -> None:
+    """No window backend, and matplotlib's font cache in laughlab's own cache folder."""
+    from app.commands.simulate import cache_root
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    if "MPLCONFIGDIR" not in os.environ:
+        folder = cache_root() / "matplotlib"
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        os.environ["MPLCONFIGDIR"] = str(folder)
+
+
+def write_private(study: StudyAnalysis, out: Path, source: str) -> list[Path]:
+    """The report's files, readable by their owner only (they hold participant data)."""
+    from analysis import write_report
+
+    created = not out.exists()
+    previous = os.umask(0o077)
+    try:
+        written = write_report(study, out, source=source)
+    finally:
+        os.umask(previous)
+    for path in written:
+        Path(path).chmod(0o600)  # files that were already there keep no wider mode
+    if created:
+        out.chmod(0o700)
+    return written
+
+
 def run(args: argparse.Namespace) -> int:
-    from analysis import analyze, read_responses, to_json_dict, to_markdown, write_report
+    quiet_matplotlib()
+    from analysis import analyze, read_responses, to_json_dict, to_markdown
 
     responses = read_responses(args.data)
     columns = None
     if args.columns is not None:
         columns = [name.strip() for name in args.columns.split(",") if name.strip()]
-    study = analyze(responses, posthoc=args.posthoc, columns=columns)
-    written = write_report(study, args.out, source=args.data.name)
+    if args.mixed:
+        from analysis.mixed import require_stimulus
+
+        require_stimulus(responses, source=str(args.data))
+    study = analyze(responses, posthoc=args.posthoc, columns=columns, mixed=args.mixed)
+    written = write_private(study, args.out, source=args.data.name)
     if args.json:
         print(json.dumps(to_json_dict(study), allow_nan=False))
         return 0

@@ -53,18 +53,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from app.commands.simulate import default_cache
-    from app.desktop.launch import DesktopOptions, run_desktop
     from experiment.config import load_config
     from experiment.plan import check_participant_id
 
     size = parse_size(args.size)
-    config = load_config(args.config)
     check_participant_id(args.participant)
+    config = load_config(args.config)
     database = args.db if args.db is not None else config.database
     if database is None:
         raise CommandError(f"{args.config}: the study names no database; give --db")
     _refuse_early(config, database, args.participant, redo=args.redo)
     _require_display()
+    from app.desktop.launch import DesktopOptions, run_desktop  # the window's stack: after
+
     options = DesktopOptions(
         cache=args.cache or default_cache(),
         size=size,

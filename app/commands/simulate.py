@@ -14,6 +14,10 @@ import sys
 from pathlib import Path
 
 from app.errors import CommandError
+from experiment.ids import shown as shown_value
+
+MAX_SEED = 2**63 - 1
+"""Seeds are non-negative 64-bit integers (numpy's seed sequences take no negative number)."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -39,10 +43,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def cache_root() -> Path:
+    """laughlab's cache folder: ``$XDG_CACHE_HOME/laughlab``, else ``~/.cache/laughlab``."""
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "laughlab"
+
+
 def default_cache() -> Path:
     """``$XDG_CACHE_HOME/laughlab/speech``, else ``~/.cache/laughlab/speech``."""
-    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(root) / "laughlab" / "speech"
+    return cache_root() / "speech"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -53,6 +62,8 @@ def run(args: argparse.Namespace) -> int:
 
     if not 1 <= args.participants <= 10000:
         raise CommandError(f"--participants must be from 1 to 10000 ({args.participants})")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise CommandError(f"--seed must be from 0 to {MAX_SEED} ({shown_value(args.seed)})")
     config = load_config(args.config)
     latencies: list[float] = []
 

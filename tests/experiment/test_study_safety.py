@@ -51,10 +51,13 @@ def digest(path: Path) -> str:
 
 def read(path: Path, query: str, parameters: tuple[object, ...] = ()) -> list[tuple[object, ...]]:
     """Rows of ``query``, read by a separate read-only connection."""
-    connection = sqlite3.connect(f"{path.absolute().as_uri()}?mode=ro", uri=True, timeout=10)
+    try:
+        connection = sqlite3.connect(f"{path.absolute().as_uri()}?mode=ro", uri=True, timeout=10)
+    except sqlite3.OperationalError:  # not created yet
+        return []
     try:
         return connection.execute(query, parameters).fetchall()
-    except sqlite3.OperationalError:  # not created yet
+    except sqlite3.OperationalError:  # no schema yet
         return []
     finally:
         connection.close()
@@ -320,3 +323,299 @@ def test_case12_a_version_1_database_is_upgraded(tmp_path: Path, french: StudyCo
         assert start == 3
     assert read(path, "SELECT value FROM meta WHERE key = 'schema'") == [("2",)]
     assert os.path.getsize(path) > 0
+
+
+# --- case 5: any file name ---------------------------------------------------------------------
+
+ODD_NAME = "pilot#2 ?%41.db"
+"""A database name with the characters a ``file:`` URI gives meaning to."""
+
+
+def rated_study(
+    path: Path, config: StudyConfig, participants: int
+) -> dict[tuple[str, int, str], int]:
+    """``participants`` who answered every trial, with seeded ratings (returned)."""
+    import numpy as np
+
+    rng = np.random.default_rng(15)
+    ratings = {}
+    with StudyDatabase(path, study=config.name) as db:
+        for number in range(1, participants + 1):
+            participant = f"P{number:02d}"
+            plan, start = open_participant(db, config, participant)
+            session = db.start_session(participant, kind="test", start_position=start)
+            for trial in plan.trials:
+                for item in ITEMS:
+                    rating = int(rng.integers(1, 6))
+                    db.save_answer(session, participant, trial, item=item, rating=rating, rt_s=1.0)
+                    ratings[participant, trial.position, item] = rating
+                db.finish_trial(participant, trial.position)
+            db.finish_session(session, participant, completed=True)
+    return ratings
+
+
+@pytest.fixture(scope="module")
+def analyzed(
+    tmp_path_factory: pytest.TempPathFactory, french: StudyConfig
+) -> tuple[Path, subprocess.CompletedProcess[str]]:
+    """A study in a file with an odd name, and ``laughlab analyze`` run on it (once)."""
+    from tests.experiment.conftest import laughlab
+
+    folder = tmp_path_factory.mktemp("odd")
+    rated_study(folder / ODD_NAME, french, 8)
+    result = laughlab("analyze", folder / ODD_NAME, "--out", folder / "report", timeout=300)
+    return folder, result
+
+
+def test_case05_a_database_named_with_uri_characters_is_exported_and_analyzed(
+    analyzed: tuple[Path, subprocess.CompletedProcess[str]], cli: Cli
+) -> None:
+    folder, analysis_run = analyzed
+    assert analysis_run.returncode == 0, analysis_run.stderr
+    export = cli("export", folder / ODD_NAME, "--out", folder / "out #1.csv")
+    assert export.returncode == 0, export.stderr
+    assert len((folder / "out #1.csv").read_text(encoding="utf-8").splitlines()) == 1 + 8 * 36
+    leftovers = {p.name for p in folder.iterdir()} - {"report", "out #1.csv"}
+    assert all(name.startswith(ODD_NAME) for name in leftovers), leftovers  # no stray "pilot"
+
+
+# --- case 6: a read-only folder ----------------------------------------------------------------
+
+
+def as_unprivileged(command: list[str]) -> list[str]:
+    """``command`` run by a user that file permissions apply to (root ignores them)."""
+    if os.geteuid() != 0:
+        return command
+    import shutil
+
+    setpriv = shutil.which("setpriv")
+    if setpriv is None:
+        pytest.skip("running as root without setpriv: a read-only folder cannot be tried")
+    wrapped = [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups", *command]
+    probe = subprocess.run([*wrapped[:-len(command)], PYTHON, "-c", "import experiment"],
+                           capture_output=True, check=False)  # fmt: skip
+    if probe.returncode != 0:
+        pytest.skip("the unprivileged user cannot run this checkout")
+    return wrapped
+
+
+@pytest.mark.parametrize("state", ["closed", "copied-without-shm"])
+def test_case06_a_database_in_a_read_only_folder_is_exported_and_analyzed(
+    state: str, french: StudyConfig, laughlab_script: Path
+) -> None:
+    import shutil
+    import tempfile
+
+    base = Path(tempfile.mkdtemp(prefix="laughlab-ro-"))
+    folder, out = base / "data", base / "out"
+    try:
+        base.chmod(0o755)
+        folder.mkdir()
+        out.mkdir(mode=0o777)
+        out.chmod(0o777)
+        db = folder / "study.db"
+        expected = rated_study(db, french, 2)["P01", 1, "funny"]
+        assert not Path(f"{db}-wal").exists()
+        if state == "copied-without-shm":  # an answer changed in the WAL only, no -shm file
+            expected = expected % 5 + 1
+            change = (
+                "import os, sqlite3, sys; c = sqlite3.connect(sys.argv[1]);"
+                " c.execute('PRAGMA wal_autocheckpoint=0');"
+                " c.execute(\"UPDATE answers SET rating = rating % 5 + 1 WHERE participant = 'P01'"
+                " AND position = 1 AND item = 'funny'\"); c.commit(); os._exit(0)"
+            )
+            subprocess.run([PYTHON, "-c", change, str(db)], check=True)
+            Path(f"{db}-shm").unlink()
+            assert Path(f"{db}-wal").stat().st_size > 0
+        for path in folder.iterdir():
+            path.chmod(0o644)
+        folder.chmod(0o555)
+        before = sorted(p.name for p in folder.iterdir())
+        export = subprocess.run(
+            as_unprivileged([str(laughlab_script), "export", str(db), "--out", str(out / "r.csv")]),
+            capture_output=True, text=True, timeout=60, check=False,
+        )  # fmt: skip
+        assert export.returncode == 0, export.stderr
+        lines = (out / "r.csv").read_text(encoding="utf-8").splitlines()
+        assert len(lines) == 1 + 2 * 36
+        first = next(line for line in lines if line.startswith("P01,") and ",funny," in line)
+        assert first.split(",")[3] == str(expected)
+        code = (
+            "import sys, analysis; f = analysis.read_responses(sys.argv[1]);"
+            " print(len(f), int(f[(f.participant == 'P01') & (f.item == 'funny')].rating.iloc[0]))"
+        )
+        analysis_run = subprocess.run(
+            as_unprivileged([PYTHON, "-c", code, str(db)]),
+            capture_output=True, text=True, timeout=60, check=False,
+        )  # fmt: skip
+        assert analysis_run.returncode == 0, analysis_run.stderr
+        assert analysis_run.stdout.split() == [str(2 * 36), str(expected)]
+        assert sorted(p.name for p in folder.iterdir()) == before  # nothing written there
+    finally:
+        for path in (base, folder, out):
+            if path.exists():
+                path.chmod(0o755)
+        shutil.rmtree(base, ignore_errors=True)
+
+
+# --- case 7: the experimenter's permissions ----------------------------------------------------
+
+
+def test_case07_permissions_are_respected_and_new_databases_are_private(
+    *, tmp_path: Path, studies: Path, speech_cache: SpeechCache, laughlab_script: Path,
+    french: StudyConfig,
+) -> None:  # fmt: skip
+    config = studies / "riddles-fr.toml"
+    new = tmp_path / "new.db"
+    with StudyDatabase(new, study=french.name) as db:
+        answer_all(db, french, "P01", trials=1)
+        for path in tmp_path.iterdir():
+            assert path.stat().st_mode & 0o777 == 0o600, path.name
+    protected = tmp_path / "protected.db"
+    with StudyDatabase(protected, study=french.name) as db:
+        answer_all(db, french, "P01", trials=2)
+    protected.chmod(0o444)
+    before = digest(protected)
+    command = simulate_command(laughlab_script, config, protected, speech_cache, 1)
+    refused = subprocess.run(command, capture_output=True, text=True, timeout=60, check=False)
+    line = one_error_line(refused)
+    assert "write-protected (mode 0444)" in line
+    assert digest(protected) == before
+    assert protected.stat().st_mode & 0o777 == 0o444
+    shared = tmp_path / "shared.db"
+    StudyDatabase(shared, study=french.name).close()
+    shared.chmod(0o660)
+    command = simulate_command(laughlab_script, config, shared, speech_cache, 1)
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert shared.stat().st_mode & 0o777 == 0o660
+    assert len(read(shared, "SELECT * FROM answers")) == 36
+
+
+# --- case 11: the main file alone holds every finished trial -----------------------------------
+
+
+def test_case11_after_a_kill_the_main_file_alone_holds_the_finished_trials(
+    *, tmp_path: Path, studies: Path, speech_cache: SpeechCache, laughlab_script: Path
+) -> None:
+    import shutil
+
+    from experiment.storage import response_rows
+
+    db = tmp_path / "study.db"
+    command = simulate_command(laughlab_script, studies / "riddles-fr.toml", db, speech_cache, 3)
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    finished = 0
+    deadline = time.monotonic() + 60
+    while process.poll() is None and time.monotonic() < deadline and finished < 6:
+        rows = read(db, "SELECT COUNT(*) FROM trials WHERE finished_at IS NOT NULL")
+        finished = int(rows[0][0]) if rows else 0
+        time.sleep(0.005)
+    process.send_signal(signal.SIGKILL)
+    process.wait(timeout=10)
+    assert 6 <= finished < 12
+    alone = tmp_path / "copy" / "study.db"
+    alone.parent.mkdir()
+    shutil.copyfile(db, alone)  # the main file only, as a careless backup copies it
+    rows = response_rows(alone)
+    assert len(rows) >= 9 * (finished - 1)
+
+
+# --- case 10: participant data stays private and inert -----------------------------------------
+
+
+def test_case10_exports_are_owner_only_and_formulas_are_inert(
+    tmp_path: Path, study_file: Callable[..., Path], cli: Cli
+) -> None:
+    from experiment.config import load_config
+
+    config = load_config(study_file(replace={'id = "jonathan"': 'id = "=HYPERLINK(1)"'}))
+    db = tmp_path / "study.db"
+    with StudyDatabase(db, study=config.name) as opened:
+        for participant in ("P01", "P02"):
+            answer_all(opened, config, participant)
+    out = tmp_path / "responses.csv"
+    assert cli("export", db, "--out", out).returncode == 0
+    assert out.stat().st_mode & 0o777 == 0o600
+    text = out.read_text(encoding="utf-8")
+    assert ",'=HYPERLINK(1)," in text
+    assert ",=HYPERLINK" not in text
+    line = one_error_line(cli("simulate", "--config", config.path, "--participants", "1",
+                              "--db", db, "--seed", "-1"))  # fmt: skip
+    assert "--seed" in line
+    from experiment.ids import check_participant_id
+
+    with pytest.raises(ExperimentError, match="not starting with '-'"):
+        check_participant_id("-P01")
+
+
+def test_case10_analysis_outputs_are_owner_only(
+    analyzed: tuple[Path, subprocess.CompletedProcess[str]],
+) -> None:
+    folder, analysis_run = analyzed
+    assert analysis_run.returncode == 0, analysis_run.stderr
+    report = folder / "report"
+    assert report.stat().st_mode & 0o777 == 0o700
+    modes = {path.name: path.stat().st_mode & 0o777 for path in report.iterdir()}
+    assert "report.html" in modes
+    assert set(modes.values()) == {0o600}, modes
+
+
+# --- case 14: small things that were tracebacks or wrong messages ------------------------------
+
+
+def test_case14_an_empty_file_is_not_taken_for_a_new_study(
+    tmp_path: Path, studies: Path, cli: Cli
+) -> None:
+    empty = tmp_path / "empty.db"
+    empty.touch()
+    line = one_error_line(
+        cli("simulate", "--config", studies / "riddles-fr.toml", "--participants", "1",
+            "--db", empty)
+    )  # fmt: skip
+    assert "an empty file, not a study database" in line
+    assert empty.stat().st_size == 0
+
+
+def test_case14_a_damaged_database_is_described_in_words(
+    tmp_path: Path, french: StudyConfig, cli: Cli
+) -> None:
+    db = tmp_path / "study.db"
+    rated_study(db, french, 4)
+    data = bytearray(db.read_bytes())
+    (root,) = read(
+        db, "SELECT rootpage FROM sqlite_master WHERE name = 'sqlite_autoindex_answers_1'"
+    )
+    page = 4096 * (int(root[0]) - 1)  # type: ignore[call-overload]
+    data[page + 2000 : page + 4096] = b"A" * 2096
+    db.write_bytes(bytes(data))
+    line = one_error_line(
+        cli("simulate", "--config", french.path, "--participants", "1", "--db", db)
+    )
+    assert "the study database is damaged (On tree page" in line
+    assert "('" not in line
+
+
+def test_case14_export_to_a_folder_or_a_missing_folder_leaves_nothing(
+    tmp_path: Path, french: StudyConfig, cli: Cli
+) -> None:
+    db = tmp_path / "study.db"
+    with StudyDatabase(db, study=french.name) as opened:
+        answer_all(opened, french, "P01", trials=1)
+    (tmp_path / "folder").mkdir()
+    line = one_error_line(cli("export", db, "--out", tmp_path / "folder"))
+    assert "is a folder" in line
+    assert ".tmp" not in line
+    line = one_error_line(cli("export", db, "--out", tmp_path / "absent" / "r.csv"))
+    assert "no such folder" in line
+    assert list((tmp_path / "folder").iterdir()) == []
+    assert not any(p.name.endswith(".tmp") for p in tmp_path.iterdir())
+
+
+def test_case14_a_long_participant_id_is_cut_in_the_message(studies: Path, cli: Cli) -> None:
+    participant = "x" * 10000
+    line = one_error_line(
+        cli("run", "--config", studies / "riddles-fr.toml", f"--participant={participant}")
+    )
+    assert len(line) < 300
+    assert "(10000 characters)" in line
