@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -619,3 +620,54 @@ def test_case14_a_long_participant_id_is_cut_in_the_message(studies: Path, cli: 
     )
     assert len(line) < 300
     assert "(10000 characters)" in line
+
+
+# --- case 9: one design per database -----------------------------------------------------------
+
+TWO_ORDERS = '[["SS", "LS", "SL", "LL"], ["LL", "SL", "LS", "SS"]]'
+
+
+@pytest.mark.parametrize(
+    ("replace", "change"),
+    [
+        ({'id = "jonathan"': 'id = "jaune"'}, "riddle 'jonathan' removed, riddle 'jaune' added"),
+        ({'answer = "Jonathan !"': 'answer = "Jonathan ?"'}, "riddle 'jonathan' answer changed"),
+        ({'riddles = "rotate"': 'riddles = "fixed"'}, "orders.riddles changed"),
+        ({"[orders]\n": f"[orders]\nlist = {TWO_ORDERS}\n"}, "orders.list changed"),
+        (
+            {"Avez-vous trouvé drôle la devinette du personnage ?": "Était-ce drôle ?"},
+            "questionnaire item 'funny' changed",
+        ),
+    ],
+)
+def test_case09_a_session_under_a_changed_design_is_refused_naming_the_change(
+    tmp_path: Path, study_file: Callable[..., Path], replace: dict[str, str], change: str
+) -> None:
+    from experiment.config import load_config
+
+    config = load_config(study_file())
+    db = tmp_path / "study.db"
+    with StudyDatabase(db, study=config.name) as opened:
+        answer_all(opened, config, "P01", trials=2)
+    changed = load_config(study_file(replace=replace))
+    with StudyDatabase(db, study=changed.name) as opened:
+        for participant in ("P02", "P01"):  # neither a new participant nor a resume
+            with pytest.raises(ExperimentError, match=re.escape(change)):
+                open_participant(opened, changed, participant)
+        assert opened.participant("P02") is None
+    with StudyDatabase(db, study=config.name) as opened:  # the change undone: on it goes
+        open_participant(opened, config, "P02")
+
+
+def test_case09_simulate_refuses_a_changed_riddle_in_one_line(
+    tmp_path: Path, study_file: Callable[..., Path], french: StudyConfig, cli: Cli
+) -> None:
+    db = tmp_path / "study.db"
+    with StudyDatabase(db, study=french.name) as opened:
+        answer_all(opened, french, "P01")
+    changed = study_file(replace={'answer = "Jonathan !"': 'answer = "Jonathan ?"'})
+    line = one_error_line(cli("simulate", "--config", changed, "--participants", "2", "--db", db))
+    assert "the study's design changed since its 1 participant(s) started" in line
+    assert "riddle 'jonathan' answer changed" in line
+    assert "new name" in line
+    assert len(read(db, "SELECT * FROM participants")) == 1
