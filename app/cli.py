@@ -26,6 +26,7 @@ COMMAND_MODULES = (
     "render",
     "play",
     "orders",
+    "check",
     "listen",
     "run",
     "simulate",

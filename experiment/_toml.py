@@ -98,7 +98,13 @@ class Table:
         if positive and number <= 0:
             raise self.error(name, "must be > 0", value)
         if (low is not None and number < low) or (high is not None and number > high):
-            raise self.error(name, f"must be from {low:g} to {high:g}", value)
+            if low is None:
+                what = f"must be at most {high:g}"
+            elif high is None:
+                what = f"must be at least {low:g}"
+            else:
+                what = f"must be from {low:g} to {high:g}"
+            raise self.error(name, what, value)
         return number
 
     def integer(self, name: str, default: object = _MISSING, *, low: int, high: int) -> int:
@@ -110,13 +116,20 @@ class Table:
         return value
 
     def texts(
-        self, name: str, default: object = _MISSING, *, length: int | None = None
+        self,
+        name: str,
+        default: object = _MISSING,
+        *,
+        length: int | None = None,
+        at_least: int = 0,
     ) -> tuple[str, ...]:
         value = self.raw(name, default)
         if not isinstance(value, list) or not all(isinstance(v, str) and v.strip() for v in value):
             raise self.error(name, "must be a list of non-empty strings", value)
         if length is not None and len(value) != length:
             raise self.error(name, f"must hold {length} strings, has {len(value)}", value)
+        if len(value) < at_least:
+            raise self.error(name, f"must hold at least {at_least} string(s)", value)
         return tuple(value)
 
     def path(self, name: str, *, base: Path) -> Path | None:

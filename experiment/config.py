@@ -15,6 +15,7 @@ from pathlib import Path
 from experiment._toml import Table
 from experiment.design import CONDITIONS, ITEMS, Condition, Role
 from experiment.errors import ExperimentError
+from experiment.ids import check_participant_id, shown
 from experiment.orders import ALTERNATING_ORDERS, check_order
 
 LAUGHS = Path(__file__).resolve().parents[1] / "assets" / "laughs"
@@ -176,15 +177,42 @@ def load_config(path: str | Path) -> StudyConfig:
     """
     path = Path(path)
     try:
+        if path.exists() and not path.is_file():
+            raise ExperimentError(f"{path}: not a file, so not a study configuration")
         with path.open("rb") as stream:
-            data = tomllib.load(stream)
+            raw = stream.read(MAX_CONFIG_BYTES + 1)
     except FileNotFoundError:
         raise ExperimentError(f"{path}: no such study configuration") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ExperimentError(f"{path}: not valid TOML ({error})") from None
     except OSError as error:
         raise ExperimentError(f"{path}: cannot read ({error.strerror})") from None
+    try:
+        data = tomllib.loads(_text(raw, path))
+    except tomllib.TOMLDecodeError as error:
+        raise ExperimentError(f"{path}: not valid TOML ({error})") from None
     return _study(Table(data, path), path)
+
+
+MAX_CONFIG_BYTES = 1_000_000
+"""A study configuration is text of at most this many bytes."""
+
+
+def _text(raw: bytes, path: Path) -> str:
+    """The configuration's UTF-8 text (a UTF-8 byte order mark is allowed), or a clear error."""
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise ExperimentError(
+            f"{path}: larger than {MAX_CONFIG_BYTES // 1000} kB, not a study configuration"
+        )
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise ExperimentError(f"{path}: UTF-16 text; save the study configuration as UTF-8")
+    if b"\0" in raw:
+        raise ExperimentError(f"{path}: a binary file, not a TOML study configuration")
+    try:
+        return raw.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as error:
+        raise ExperimentError(
+            f"{path}: not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start});"
+            " save the study configuration as UTF-8"
+        ) from None
 
 
 def _study(top: Table, path: Path) -> StudyConfig:
@@ -296,6 +324,11 @@ def _orders(table: Table) -> OrderConfig:
         )
     assignment = {}
     for participant, value in table.table("participants").items():
+        try:
+            check_participant_id(participant)
+        except ExperimentError as error:
+            key = f"orders.participants.{shown(participant)}"
+            raise ExperimentError(f"{table.source}: {key}: {error}") from None
         where = f"{table.source}: orders.participants.{participant}"
         if isinstance(value, int) and not isinstance(value, bool):
             if not 1 <= value <= len(orders):
@@ -325,10 +358,14 @@ def _listener(table: Table) -> ListenerConfig:
         frame_ms=frame_ms,
         smoothing_frames=smoothing,
         onset_frames=table.integer("onset_frames", default.onset_frames, low=1, high=smoothing),
-        riddle_pause_s=table.number("riddle_pause_s", default.riddle_pause_s, positive=True),
-        end_silence_s=table.number("end_silence_s", default.end_silence_s, positive=True),
+        riddle_pause_s=table.number(
+            "riddle_pause_s", default.riddle_pause_s, positive=True, high=10.0
+        ),
+        end_silence_s=table.number(
+            "end_silence_s", default.end_silence_s, positive=True, high=10.0
+        ),
         min_speech_s=table.number("min_speech_s", default.min_speech_s, low=0.0, high=5.0),
-        timeout_s=table.number("timeout_s", default.timeout_s, positive=True),
+        timeout_s=table.number("timeout_s", default.timeout_s, positive=True, high=600.0),
     )
     table.finish()
     return config
@@ -343,7 +380,7 @@ def _agent(table: Table, base: Path) -> AgentConfig:
         ),
         speaks_laugh=table.path("speaks_laugh", base=base) or default.speaks_laugh,
         listens_laugh=table.path("listens_laugh", base=base) or default.listens_laugh,
-        smile_s=table.number("smile_s", default.smile_s, positive=True),
+        smile_s=table.number("smile_s", default.smile_s, positive=True, high=60.0),
     )
     for key in ("speaks_laugh", "listens_laugh"):
         laugh = getattr(config, key)
@@ -378,7 +415,7 @@ def _audio(table: Table) -> AudioConfig:
 def _simulation(table: Table) -> SimulationConfig:
     default = SimulationConfig()
     config = SimulationConfig(
-        voices=table.texts("voices", list(default.voices)),
+        voices=table.texts("voices", list(default.voices), at_least=1),
         rate_range=_range(table, "rate_range", default.rate_range, low=80.0, high=450.0),
         pause_range_s=_range(table, "pause_range_s", default.pause_range_s, low=0.0, high=30.0),
         noise_dbfs=table.number("noise_dbfs", default.noise_dbfs, low=-120.0, high=0.0),

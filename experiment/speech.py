@@ -8,6 +8,7 @@ per riddle part, with an optional HTK label file of its phonemes, replaces text-
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import ctypes.util
 import functools
@@ -15,6 +16,7 @@ import hashlib
 import json
 import os
 import threading
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -108,9 +110,10 @@ class _Espeak:
             raise ExperimentError(
                 "espeak-ng's library is not installed (Debian package libespeak-ng1)"
             ) from None
-        self.sample_rate = self.lib.espeak_Initialize(
-            _AUDIO_OUTPUT_RETRIEVAL, 0, None, _INITIALIZE_PHONEME_EVENTS
-        )
+        with _no_sound_server():
+            self.sample_rate = self.lib.espeak_Initialize(
+                _AUDIO_OUTPUT_RETRIEVAL, 0, None, _INITIALIZE_PHONEME_EVENTS
+            )
         if self.sample_rate <= 0:
             raise ExperimentError(f"espeak-ng failed to start (code {self.sample_rate})")
         self.lock = threading.Lock()
@@ -177,6 +180,25 @@ class _Espeak:
         return _speech(samples, self.sample_rate, events)
 
 
+NO_SOUND_SERVER = "unix:/nonexistent/laughlab-retrieves-samples-only"
+
+
+@contextlib.contextmanager
+def _no_sound_server() -> Iterator[None]:
+    """espeak-ng's audio start-up (libpcaudio) opens a test connection to the sound server even
+    when samples are only retrieved, and PulseAudio's client then leaves ``~/.config/pulse`` and
+    ``$TMPDIR/pulse-*`` behind. Pointed at no server for that moment, it creates nothing."""
+    previous = os.environ.get("PULSE_SERVER")
+    os.environ["PULSE_SERVER"] = NO_SOUND_SERVER
+    try:
+        yield
+    finally:
+        if previous is None:
+            os.environ.pop("PULSE_SERVER", None)
+        else:
+            os.environ["PULSE_SERVER"] = previous
+
+
 def _languages(pointer: int | None) -> set[str]:
     """espeak-ng's language list: (priority byte, NUL-terminated name) pairs, then a zero byte."""
     found: set[str] = set()
@@ -207,6 +229,11 @@ def _engine() -> _Espeak:
     return _Espeak()
 
 
+def check_voice(voice: str) -> None:
+    """Raise :class:`ExperimentError` unless espeak-ng has ``voice`` (``fr+f3``, ``en-us``)."""
+    _engine().check_voice(voice)
+
+
 def synthesize_speech(text: str, *, voice: str, rate: int = 150, pitch: int = 50) -> Speech:
     """Speak ``text`` with espeak-ng.
 
@@ -231,17 +258,28 @@ def synthesize_speech(text: str, *, voice: str, rate: int = 150, pitch: int = 50
     return _engine().speak(text, voice=voice, rate=rate, pitch=pitch)
 
 
+SPEECH_CACHE_BYTES = 64 * 2**20
+"""The speech cache's default bound: past it, the entries used longest ago are removed."""
+
+
 class SpeechCache:
     """Synthesized speech kept on disk, so a study speaks each riddle once per voice.
+
+    The folder (mode 0700) and its files (0600) are private; it holds at most ``max_bytes``:
+    after a new entry, those used longest ago are removed until three quarters remain. An
+    unreadable entry (half-written, damaged, edited) is synthesized again.
 
     Parameters
     ----------
     folder : Path
-        Where the ``.wav`` and ``.json`` files go (created when first needed).
+        Where the ``.npy`` and ``.json`` files go (created when first needed).
+    max_bytes : int
+        The bound on the folder's entries.
     """
 
-    def __init__(self, folder: str | Path) -> None:
+    def __init__(self, folder: str | Path, *, max_bytes: int = SPEECH_CACHE_BYTES) -> None:
         self.folder = Path(folder)
+        self.max_bytes = int(max_bytes)
 
     def speak(self, text: str, *, voice: str, rate: int = 150, pitch: int = 50) -> Speech:
         """Like :func:`synthesize_speech`, from the cache when this text was spoken before."""
@@ -252,21 +290,45 @@ class SpeechCache:
             return cached
         speech = synthesize_speech(text, voice=voice, rate=rate, pitch=pitch)
         _write_cached(stem, speech)
+        self.prune()
         return speech
+
+    def prune(self) -> None:
+        """Remove the entries used longest ago while the folder holds more than ``max_bytes``."""
+        entries: dict[Path, list[os.stat_result]] = {}
+        for path in self.folder.glob("*.*"):
+            with contextlib.suppress(OSError):
+                entries.setdefault(path.with_suffix(""), []).append(path.stat())
+        total = sum(info.st_size for infos in entries.values() for info in infos)
+        if total <= self.max_bytes:
+            return
+        by_use = sorted(entries, key=lambda stem: max(i.st_mtime for i in entries[stem]))
+        for stem in by_use:
+            if total <= self.max_bytes * 3 // 4:
+                break
+            for suffix in (".npy", ".json"):
+                with contextlib.suppress(OSError):
+                    stem.with_suffix(suffix).unlink()
+            total -= sum(info.st_size for info in entries[stem])
 
 
 def _read_cached(stem: Path) -> Speech | None:
     try:
         meta = json.loads(stem.with_suffix(".json").read_text(encoding="utf-8"))
         pcm = np.load(stem.with_suffix(".npy"), allow_pickle=False)
-    except (OSError, ValueError):
-        return None  # absent or half-written by a killed run: synthesize again
-    events = [(int(sample), str(label)) for sample, label in meta["phonemes"]]
-    return _speech(pcm.astype(np.float64) / 32768.0, int(meta["sample_rate"]), events)
+        events = [(int(sample), str(label)) for sample, label in meta["phonemes"]]
+        sample_rate = int(meta["sample_rate"])
+        if pcm.ndim != 1 or not 8000 <= sample_rate <= 192000:
+            return None
+    except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError):
+        return None  # absent, half-written by a killed run, or damaged: synthesize again
+    with contextlib.suppress(OSError):
+        os.utime(stem.with_suffix(".npy"))  # used now (the pruning keeps what is used)
+    return _speech(pcm.astype(np.float64) / 32768.0, sample_rate, events)
 
 
 def _write_cached(stem: Path, speech: Speech) -> None:
-    stem.parent.mkdir(parents=True, exist_ok=True)
+    stem.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
     rate = speech.sample_rate
     pcm = np.round(speech.samples * 32768.0).clip(-32768, 32767).astype("<i2")
     meta = {
@@ -274,12 +336,15 @@ def _write_cached(stem: Path, speech: Speech) -> None:
         "phonemes": [[round(p.start_s * rate), p.label] for p in speech.phonemes],
     }
     # Written to temporary names and renamed: a kill mid-write leaves no half file behind.
-    for suffix, write in (
-        (".npy", lambda path: np.save(path, pcm, allow_pickle=False)),
-        (".json", lambda path: path.write_text(json.dumps(meta), encoding="utf-8")),
+    for suffix, content in (
+        (".npy", lambda stream: np.save(stream, pcm, allow_pickle=False)),
+        (".json", lambda stream: stream.write(json.dumps(meta).encode())),
     ):
         temporary = stem.with_name(f"{stem.name}.{os.getpid()}.tmp{suffix}")
-        write(temporary)
+        temporary.unlink(missing_ok=True)
+        descriptor = os.open(temporary, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+        with os.fdopen(descriptor, "wb") as stream:
+            content(stream)
         os.replace(temporary, stem.with_suffix(suffix))
 
 

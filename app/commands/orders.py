@@ -63,10 +63,12 @@ def _planned(
             conditions = list(ALTERNATING_ORDERS[order - 1])
             rows.append({"participant": number, "order": order, "conditions": conditions})
         return rows, []
+    from experiment.check import check_study
     from experiment.config import load_config
     from experiment.plan import make_plan
 
     config = load_config(config_path)
+    check_study(config)  # a bad voice or laugh file fails here, not mid-session
     rows = []
     for number in range(1, count + 1):
         plan = make_plan(config, f"p{number}", number)

@@ -53,6 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from app.commands.simulate import default_cache
+    from experiment.check import check_study
     from experiment.config import load_config
     from experiment.plan import check_participant_id
 
@@ -63,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if database is None:
         raise CommandError(f"{args.config}: the study names no database; give --db")
     _refuse_early(config, database, args.participant, redo=args.redo)
+    check_study(config)  # a bad voice or laugh file fails now, not at the first trial
     _require_display()
     from app.desktop.launch import DesktopOptions, run_desktop  # the window's stack: after
 

@@ -55,6 +55,7 @@ def default_cache() -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
+    from experiment.check import check_study
     from experiment.config import load_config
     from experiment.simulate import SessionSummary, simulate_study
     from experiment.speech import SpeechCache
@@ -65,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
     if not 0 <= args.seed <= MAX_SEED:
         raise CommandError(f"--seed must be from 0 to {MAX_SEED} ({shown_value(args.seed)})")
     config = load_config(args.config)
+    check_study(config, simulation=True)  # a bad voice or laugh file fails now, not mid-study
     latencies: list[float] = []
 
     def progress(summary: SessionSummary) -> None:

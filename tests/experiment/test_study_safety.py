@@ -671,3 +671,66 @@ def test_case09_simulate_refuses_a_changed_riddle_in_one_line(
     assert "riddle 'jonathan' answer changed" in line
     assert "new name" in line
     assert len(read(db, "SELECT * FROM participants")) == 1
+
+
+# --- case 8: a study file is checked whole before the first trial ------------------------------
+
+
+@pytest.mark.parametrize(
+    ("replace", "message"),
+    [
+        ({"voices = [": "voices = [] #"}, "simulation.voices must hold at least 1 string(s)"),
+        ({"smile_s = 2.5": "smile_s = 1e308"}, "agent.smile_s must be at most 60 (1e+308)"),
+        ({"timeout_s = 60.0": "timeout_s = 1e308"}, "listener.timeout_s must be at most 600"),
+        (
+            {"[orders]\n": '[orders.participants]\n"../../etc" = 1\n[orders]\n'},
+            "orders.participants.'../../etc': participant ID must be",
+        ),
+        ({'voice = "fr+f3"': 'voice = "zz+f3"'}, "voice.voice: espeak-ng has no voice 'zz+f3'"),
+    ],
+)
+def test_case08_what_a_session_needs_is_checked_in_one_line(
+    study_file: Callable[..., Path], replace: dict[str, str], message: str
+) -> None:
+    from experiment.check import check_study
+    from experiment.config import load_config
+
+    with pytest.raises(ExperimentError, match=re.escape(message)):
+        check_study(load_config(study_file(replace=replace)), simulation=True)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"\x00\x01\x02\xff binary", "a binary file, not a TOML study configuration"),
+        ('[study]\nname = "é"\n'.encode("utf-16"), "UTF-16 text; save the study configuration"),
+        ('[study]\nname = "é"\n'.encode("latin-1"), "not UTF-8 text (byte 0xe9 at offset 16)"),
+    ],
+)
+def test_case08_a_study_file_that_is_not_utf8_toml(
+    tmp_path: Path, content: bytes, message: str, cli: Cli
+) -> None:
+    path = tmp_path / "study.toml"
+    path.write_bytes(content)
+    line = one_error_line(cli("check", path))
+    assert message in line
+
+
+def test_case08_bad_voices_and_laughs_stop_orders_and_simulate_before_anything(
+    tmp_path: Path, study_file: Callable[..., Path], cli: Cli
+) -> None:
+    garbage = tmp_path / "garbage.json"
+    garbage.write_bytes(b"\x7fELF\x02\x01 not a laugh")
+    laugh = next(line for line in study_file().read_text().splitlines() if "speaks_laugh" in line)
+    broken = study_file(replace={laugh: f'speaks_laugh = "{garbage}"'})
+    line = one_error_line(cli("orders", "--config", broken))
+    assert "agent.speaks_laugh" in line
+    assert "garbage.json" in line
+    voiceless = study_file(replace={"voices = [": 'voices = ["zz", '})
+    db = tmp_path / "study.db"
+    line = one_error_line(cli("simulate", "--config", voiceless, "--participants", "1", "--db", db))
+    assert "simulation.voices: espeak-ng has no voice 'zz'" in line
+    assert not db.exists()  # refused before the first trial: nothing was created
+    report = cli("check", study_file(), "--db", db)
+    assert report.returncode == 0, report.stderr
+    assert report.stdout.splitlines()[-1] == "ok: a session of this study can start"
