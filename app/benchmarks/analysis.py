@@ -48,4 +48,25 @@ def run(quick: bool) -> dict[str, float]:
         started = time.perf_counter()
         full_analysis(responses)
         times.append(time.perf_counter() - started)
-    return {"analysis_10k_s": statistics.median(times)}
+    return {"analysis_10k_s": statistics.median(times), "power_s": power_seconds(quick)}
+
+
+def power_seconds(quick: bool) -> float:
+    """``power_s``: ``laughlab power``'s work on a 16-participant pilot, 2000 studies × 5 sizes.
+
+    Fitting the models, the studentized range tables and the simulations over every core,
+    process start included; median of three runs (one when quick).
+    """
+    from analysis.batch import tukey_survival
+    from analysis.power import simulate_power
+    from analysis.power_model import pilot_models
+    from app.commands.power import available_cores
+
+    times = []
+    for _ in range(1 if quick else 3):
+        tukey_survival.cache_clear()
+        started = time.perf_counter()
+        models = pilot_models(simulated_responses(16))
+        simulate_power(models, simulations=2000, workers=available_cores())
+        times.append(time.perf_counter() - started)
+    return statistics.median(times)
