@@ -71,7 +71,12 @@ def test_bad_request_file(tmp_path: Path, name: str, content: str | bytes) -> No
 
 @pytest.mark.parametrize(
     ("indices", "durations", "fragment"),
-    [("12 15", "3 2", "15"), ("12 1", "3", "phoSeqIndex0.txt"), ("12", "0", "(0)")],
+    [
+        ("12 15", "3 2", "15"),
+        ("12 1", "3", "phoSeqIndex0.txt"),
+        ("12", "-1", "(-1)"),
+        ("12", "0", "every duration is 0 frames"),
+    ],
 )
 def test_bad_greta_folder(tmp_path: Path, indices: str, durations: str, fragment: str) -> None:
     folder = _greta(tmp_path / "greta_laugh", indices, durations)
