@@ -21,7 +21,12 @@ from experiment.config import StudyConfig
 from experiment.design import ITEMS
 from experiment.errors import ExperimentError
 from experiment.speech import SpeechCache
-from experiment.storage import StudyDatabase, open_participant
+from experiment.storage import (
+    StudyDatabase,
+    open_participant,
+    response_rows,
+    write_responses_csv,
+)
 
 Cli = Callable[..., subprocess.CompletedProcess[str]]
 PYTHON = sys.executable
@@ -88,9 +93,12 @@ def test_case01_export_refuses_to_overwrite_the_study_database(
         pass
     link = tmp_path / "link.csv"
     link.symlink_to(db)
-    for out in (db, tmp_path / "study.db-wal", link, other):
-        line = one_error_line(cli("export", db, "--out", out))
-        assert "replace" in line, line
+    line = one_error_line(cli("export", db, "--out", db))  # the issue's own command
+    assert "is the study database itself; the CSV would replace it" in line
+    rows = response_rows(db)
+    for out in (tmp_path / "study.db-wal", link, other):
+        with pytest.raises(ExperimentError, match="replace"):
+            write_responses_csv(rows, out, database=db)
     assert digest(db) == before
     assert len(read(db, "SELECT * FROM answers")) == 36
     assert read(other, "SELECT value FROM meta WHERE key = 'study'") == [("another",)]
@@ -359,12 +367,20 @@ def rated_study(
 def analyzed(
     tmp_path_factory: pytest.TempPathFactory, french: StudyConfig
 ) -> tuple[Path, subprocess.CompletedProcess[str]]:
-    """A study in a file with an odd name, and ``laughlab analyze`` run on it (once)."""
-    from tests.experiment.conftest import laughlab
+    """A study in a file with an odd name, and ``laughlab analyze`` run on it (once), with a
+    home folder of its own."""
+    from tests.experiment.conftest import LAUGHLAB
 
     folder = tmp_path_factory.mktemp("odd")
     rated_study(folder / ODD_NAME, french, 8)
-    result = laughlab("analyze", folder / ODD_NAME, "--out", folder / "report", timeout=300)
+    home = folder / "home"  # where matplotlib would write its cache
+    home.mkdir()
+    environment = {k: v for k, v in os.environ.items() if not k.startswith(("XDG_", "MPL"))}
+    environment["HOME"] = str(home)
+    command = [str(LAUGHLAB), "analyze", str(folder / ODD_NAME), "--out", str(folder / "report")]
+    result = subprocess.run(
+        command, capture_output=True, text=True, timeout=300, check=False, env=environment
+    )
     return folder, result
 
 
@@ -376,7 +392,7 @@ def test_case05_a_database_named_with_uri_characters_is_exported_and_analyzed(
     export = cli("export", folder / ODD_NAME, "--out", folder / "out #1.csv")
     assert export.returncode == 0, export.stderr
     assert len((folder / "out #1.csv").read_text(encoding="utf-8").splitlines()) == 1 + 8 * 36
-    leftovers = {p.name for p in folder.iterdir()} - {"report", "out #1.csv"}
+    leftovers = {p.name for p in folder.iterdir()} - {"report", "out #1.csv", "home"}
     assert all(name.startswith(ODD_NAME) for name in leftovers), leftovers  # no stray "pilot"
 
 
@@ -500,8 +516,6 @@ def test_case11_after_a_kill_the_main_file_alone_holds_the_finished_trials(
     *, tmp_path: Path, studies: Path, speech_cache: SpeechCache, laughlab_script: Path
 ) -> None:
     import shutil
-
-    from experiment.storage import response_rows
 
     db = tmp_path / "study.db"
     command = simulate_command(laughlab_script, studies / "riddles-fr.toml", db, speech_cache, 3)
@@ -734,3 +748,66 @@ def test_case08_bad_voices_and_laughs_stop_orders_and_simulate_before_anything(
     report = cli("check", study_file(), "--db", db)
     assert report.returncode == 0, report.stderr
     assert report.stdout.splitlines()[-1] == "ok: a session of this study can start"
+
+
+# --- case 14: a damaged speech-cache entry; case 15: files outside --out and --db --------------
+
+
+def test_case14_a_damaged_speech_cache_entry_is_spoken_again(tmp_path: Path) -> None:
+    cache = SpeechCache(tmp_path / "speech")
+    first = cache.speak("Bonjour !", voice="fr", rate=150)
+    (entry,) = (tmp_path / "speech").glob("*.json")
+    for damaged in ("{}", "[]", '{"sample_rate": "x", "phonemes": 3}'):
+        entry.write_text(damaged, encoding="utf-8")
+        again = cache.speak("Bonjour !", voice="fr", rate=150)  # spoken again, stored again
+        assert abs(again.duration_s - first.duration_s) < 0.01
+        assert "sample_rate" in entry.read_text(encoding="utf-8")
+
+
+def test_case15_the_speech_cache_is_private_and_bounded(tmp_path: Path) -> None:
+    folder = tmp_path / "speech"
+    cache = SpeechCache(folder, max_bytes=250_000)
+    texts = [f"Devinette numéro {n}, écoutez bien." for n in range(6)]
+    for text in texts:
+        cache.speak(text, voice="fr", rate=150)
+    sizes = [path.stat().st_size for path in folder.iterdir()]
+    assert 0 < sum(sizes) <= 250_000
+    assert folder.stat().st_mode & 0o777 == 0o700
+    assert {path.stat().st_mode & 0o777 for path in folder.iterdir()} == {0o600}
+    assert len(list(folder.glob("*.npy"))) < len(texts)  # the oldest went
+    newest = SpeechCache(folder, max_bytes=250_000)
+    start = time.perf_counter()
+    newest.speak(texts[-1], voice="fr", rate=150)  # the last one stayed: read, not spoken
+    assert time.perf_counter() - start < 0.5
+
+
+def test_case15_simulate_and_analyze_write_nothing_outside_their_files(
+    tmp_path: Path,
+    studies: Path,
+    analyzed: tuple[Path, subprocess.CompletedProcess[str]],
+) -> None:
+    from tests.experiment.conftest import LAUGHLAB
+
+    home, temporary, cache = tmp_path / "home", tmp_path / "tmp", tmp_path / "xdg-cache"
+    for folder in (home, temporary):
+        folder.mkdir()
+    environment = {
+        k: v for k, v in os.environ.items() if not k.startswith(("XDG_", "PULSE_", "MPL"))
+    }
+    environment |= {"HOME": str(home), "TMPDIR": str(temporary), "XDG_CACHE_HOME": str(cache)}
+    db = tmp_path / "study.db"
+    command = [str(LAUGHLAB), "simulate", "--config", str(studies / "riddles-fr.toml"),
+               "--participants", "1", "--db", str(db)]  # fmt: skip
+    done = subprocess.run(
+        command, capture_output=True, text=True, timeout=180, check=False, env=environment
+    )
+    assert done.returncode == 0, done.stderr
+    assert list(home.iterdir()) == []  # no ~/.config/pulse
+    assert list(temporary.iterdir()) == []  # no pulse-* folder
+    speech = cache / "laughlab" / "speech"
+    assert speech.stat().st_mode & 0o777 == 0o700
+    assert {p.stat().st_mode & 0o777 for p in speech.iterdir()} == {0o600}
+    folder, analysis_run = analyzed
+    assert analysis_run.returncode == 0, analysis_run.stderr
+    assert [p.name for p in (folder / "home").iterdir()] == [".cache"]
+    assert [p.name for p in (folder / "home" / ".cache").iterdir()] == ["laughlab"]
