@@ -442,7 +442,7 @@ class StudyDatabase:
 
     def design_problem(self, config: StudyConfig) -> str | None:
         """Why sessions of ``config`` would be refused for its design (None: they would not)."""
-        return self._read(lambda c: _design_problem(c, self.path, config))
+        return self._read(lambda c: design_problem_in(c, self.path, config))
 
     def resume_position(self, participant: str) -> int:
         """The first trial (1-based) without all nine answers; 5 when all are answered."""
@@ -633,7 +633,9 @@ def _set_aside(c: sqlite3.Connection, participant: str, position: int | None = N
     return moved
 
 
-def _design_problem(c: sqlite3.Connection, path: Path, config: StudyConfig) -> str | None:
+def design_problem_in(c: sqlite3.Connection, path: Path, config: StudyConfig) -> str | None:
+    """Why sessions of ``config`` in the database open as ``c`` would be refused for its
+    design (None: they would not)."""
     from experiment.fingerprint import design_changes
 
     row = c.execute("SELECT value FROM meta WHERE key = 'design'").fetchone()
@@ -677,7 +679,7 @@ def open_participant(
     design = design_json(config)
 
     def work(c: sqlite3.Connection) -> tuple[Plan, int]:
-        problem = _design_problem(c, db.path, config)
+        problem = design_problem_in(c, db.path, config)
         if problem is not None:
             raise ExperimentError(problem)
         c.execute("INSERT OR REPLACE INTO meta VALUES ('design', ?)", (design,))
@@ -746,17 +748,29 @@ def _usable_or_new(path: Path) -> None:
             f"{path}: an empty file, not a study database (laughlab never leaves one); delete"
             " it to start a new study there"
         )
+    problem = write_protection(path, info)
+    if problem is not None:
+        raise ExperimentError(problem)
+
+
+def write_protection(path: Path, info: os.stat_result) -> str | None:
+    """Why laughlab must not write to ``path`` (None: it may).
+
+    The experimenter's intent counts, not only the permission check: a file without write
+    permission for its owner (0444) is protected even for root, who could write it anyway.
+    """
     mode = stat.S_IMODE(info.st_mode)
     protected = (
         not os.access(path, os.W_OK)
         or not mode & 0o222
         or (info.st_uid == os.geteuid() and not mode & stat.S_IWUSR)
     )
-    if protected:
-        raise ExperimentError(
-            f"{path}: the study database is write-protected (mode {mode:04o}), so laughlab"
-            " does not write to it; make it writable (chmod u+w) to run sessions in it"
-        )
+    if not protected:
+        return None
+    return (
+        f"{path}: the study database is write-protected (mode {mode:04o}), so laughlab does"
+        " not write to it; make it writable (chmod u+w) to run sessions in it"
+    )
 
 
 def _create(path: Path) -> None:
