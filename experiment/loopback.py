@@ -81,6 +81,29 @@ def run_loopback(
     tail_s : float
         How long to keep recording after the trigger (the reaction's onset must fall in it).
     """
+    recording, listener, overflows = _record(
+        telling, reaction, config=config, device=device, sample_rate=sample_rate, tail_s=tail_s
+    )
+    return _measure(
+        recording, listener, telling, answer_s, reaction, sample_rate=sample_rate,
+        overflows=overflows,
+    )  # fmt: skip
+
+
+def _record(
+    telling: np.ndarray,
+    reaction: np.ndarray,
+    *,
+    config: ListenerConfig,
+    device: str,
+    sample_rate: int,
+    tail_s: float,
+) -> tuple[np.ndarray, Listener, int]:
+    """Play ``telling``, listen live and play ``reaction`` on the trigger.
+
+    Returns what the microphone heard (float at 16 kHz), the listener that heard it and the
+    number of overflowed microphone blocks.
+    """
     microphone = AudioInput(device, frame_ms=config.frame_ms)
     person = AudioOutput(device, sample_rate=sample_rate)
     agent = AudioOutput(device, sample_rate=sample_rate)
@@ -103,6 +126,20 @@ def run_loopback(
         for stream in (microphone, person, agent):
             stream.close()
     recording = np.frombuffer(b"".join(frames), dtype="<i2").astype(np.float64) / 32768.0
+    return recording, listener, microphone.overflows
+
+
+def _measure(
+    recording: np.ndarray,
+    listener: Listener,
+    telling: np.ndarray,
+    answer_s: tuple[float, float],
+    reaction: np.ndarray,
+    *,
+    sample_rate: int,
+    overflows: int,
+) -> LoopbackResult:
+    """Find the answer's true end and the reaction's first sample in ``recording``."""
     start_s, end_s = answer_s
     answer = to_float16k(
         telling[round(start_s * sample_rate) : round(end_s * sample_rate)], sample_rate
@@ -114,12 +151,7 @@ def run_loopback(
             recording, to_float16k(reaction, sample_rate), after=listener.trigger.time_s
         )
     return LoopbackResult(
-        listener.trigger,
-        answer_end,
-        start,
-        recording,
-        listener.segments,
-        microphone.overflows,
+        listener.trigger, answer_end, start, recording, listener.segments, overflows
     )
 
 

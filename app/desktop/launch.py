@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -78,6 +79,31 @@ def run_desktop(
     CommandError
         No display or no OpenGL 3.3 context.
     """
+    with ExitStack() as stack:
+        app = _open(config, participant, database, options, stack, stand_in=stand_in)
+        if not options.setup:
+            app.mode = "preparing"
+        outcome = app.run(hook)
+        runner = app.runner
+        return DesktopResult(
+            outcome,
+            app.setup.participant,
+            app.setup.db.path,
+            runner.answers_saved if runner else 0,
+            runner.machine.start_position if runner else 0,
+        )
+
+
+def _open(
+    config: StudyConfig,
+    participant: str,
+    database: Path,
+    options: DesktopOptions,
+    stack: ExitStack,
+    *,
+    stand_in: StandInFactory | None,
+) -> DesktopApp:
+    """The database, the window, its GUI and the sound, each closed by ``stack`` (in reverse)."""
     from app.agent.model import build_agent
     from app.desktop.gui import Gui
     from app.desktop.setup import SetupState
@@ -85,43 +111,28 @@ def run_desktop(
     from app.render.window import Window, WindowOptions
 
     model = build_agent()
-    # The window first: without a display nothing is created (no database either).
+    opened = StudyDatabase(database, study=config.name)
+    setups: list[SetupState] = []
+
+    def close_database() -> None:
+        # The setup screen may switch to another database (closing this one): the one in use.
+        (setups[0].db if setups else opened).close()
+
+    stack.callback(close_database)
     window = Window(
         model, WindowOptions(size=options.size, fullscreen=options.fullscreen, vsync=options.vsync)
     )
-    try:
-        db = StudyDatabase(database, study=config.name)
-    except BaseException:
-        window.close()
-        raise
-    try:
-        gui = Gui(window)
-        audio = config.audio
-        sound = Sound(
-            audio.output_device, audio.input_device,
-            sample_rate=audio.output_rate, frame_ms=config.listener.frame_ms,
-        )  # fmt: skip
-        setup = SetupState(config, db, participant, sound, fullscreen=options.fullscreen)
-        try:
-            app = DesktopApp(
-                window, gui, model, setup, cache=SpeechCache(options.cache), redo=options.redo,
-                max_trials=options.max_trials, stand_in=stand_in,
-            )  # fmt: skip
-            if not options.setup:
-                app.mode = "preparing"
-            outcome = app.run(hook)
-            runner = app.runner
-            return DesktopResult(
-                outcome,
-                setup.participant,
-                setup.db.path,
-                runner.answers_saved if runner else 0,
-                runner.machine.start_position if runner else 0,
-            )
-        finally:
-            sound.close()
-            gui.close()
-            db = setup.db
-    finally:
-        db.close()
-        window.close()
+    stack.callback(window.close)
+    gui = Gui(window)
+    stack.callback(gui.close)
+    audio = config.audio
+    sound = Sound(
+        audio.output_device, audio.input_device,
+        sample_rate=audio.output_rate, frame_ms=config.listener.frame_ms,
+    )  # fmt: skip
+    stack.callback(sound.close)
+    setups.append(SetupState(config, opened, participant, sound, fullscreen=options.fullscreen))
+    return DesktopApp(
+        window, gui, model, setups[0], cache=SpeechCache(options.cache), redo=options.redo,
+        max_trials=options.max_trials, stand_in=stand_in,
+    )  # fmt: skip
