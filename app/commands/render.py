@@ -73,6 +73,7 @@ def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     if suffix == ".mp4" and (size[0] % 2 or size[1] % 2):
         raise CommandError(f"--size {args.size}: H.264 video needs even width and height")
+    _check_paths(args.input, args.out)
     from app.render.inputs import load_playable
 
     performance = load_playable(args.input, model=args.model, seed=args.seed)
@@ -90,9 +91,23 @@ def run(args: argparse.Namespace) -> int:
     if suffix == ".png":
         _write_sheet(args.out, renderer, track, camera)
     else:
-        _write_video(args.out, renderer, track, camera, performance.sound)
+        try:
+            _write_video(args.out, renderer, track, camera, performance.sound)
+        except OSError as error:  # ffmpeg failed: its reason, not its command line
+            reason = str(error).split("FFMPEG COMMAND:")[0].strip() or "see its message above"
+            raise CommandError(f"{args.out}: ffmpeg could not write the video ({reason})") from None
     print(f"wrote {args.out} ({track.n_frames} frames at {track.fps:g} fps, {size[0]}x{size[1]})")
     return 0
+
+
+def _check_paths(source: Path, out: Path) -> None:
+    """Refuse at once what would hang (a pipe as input) or fail after rendering (``--out``)."""
+    if source.exists() and not (source.is_file() or source.is_dir()):
+        raise CommandError(f"{source}: not a file or a folder (a pipe or a device?)")
+    if out.is_dir():
+        raise CommandError(f"{out}: is a folder; give --out a file name")
+    if not out.parent.is_dir():
+        raise CommandError(f"{out}: no such folder ({out.parent})")
 
 
 def _write_sheet(path: Path, renderer: OffscreenRenderer, track: PoseTrack, camera: Camera) -> None:
