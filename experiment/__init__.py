@@ -7,8 +7,14 @@ config
 orders
     ``ALTERNATING_ORDERS``, ``check_order``, ``order_number_for``, ``riddle_indices_for``,
     ``balance``: counterbalancing and its report.
+check
+    ``check_study(config, database=..., simulation=...)``: what a session needs, before it.
 plan
     ``make_plan(config, participant, number) -> Plan`` of four ``Trial``; participant IDs.
+ids
+    ``check_participant_id``, ``shown``: valid participant IDs, bad values cut in messages.
+fingerprint
+    ``design_of``, ``design_changes``: the study's design as stored in its database.
 session
     ``Session``: the pure state machine (events in, actions out, timestamped log).
 listener
@@ -18,7 +24,8 @@ speech
 audio_io
     ``AudioInput``, ``AudioOutput``, ``open_microphone``, ``find_device``: sound devices.
 storage
-    ``StudyDatabase``, ``open_participant``, ``response_rows``: the study's SQLite file.
+    ``StudyDatabase``, ``open_participant``, ``response_rows``: the study's SQLite file (one
+    storage layer: lock-tolerant writes, exclusive participant sessions, read-only opening).
 simulate
     ``simulate_study``, ``simulate_session``, ``tell_riddle``: scripted participants.
 response_model
