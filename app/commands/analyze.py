@@ -1,4 +1,4 @@
-"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--mixed] [--json]``: Table 1, report."""
+"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--json]``: Table 1 and the full report."""
 
 from __future__ import annotations
 
@@ -42,13 +42,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="Table 1's items, comma-separated (default: agent_liking,stiff,warm,boring,"
         "amusing,cold)",
     )
-    parser.add_argument(
-        "--mixed",
-        action="store_true",
-        help="also fit per item the linear mixed model (lme4/lmerTest) and the cumulative link "
-        "mixed model (ordinal::clmm) with participants and riddles as random effects; the data "
-        "need a 'riddle' column",
-    )
     parser.add_argument("--json", action="store_true", help="print the results as one JSON object")
     parser.set_defaults(func=run)
 
@@ -89,11 +82,7 @@ def run(args: argparse.Namespace) -> int:
     columns = None
     if args.columns is not None:
         columns = [name.strip() for name in args.columns.split(",") if name.strip()]
-    if args.mixed:
-        from analysis.mixed import require_stimulus
-
-        require_stimulus(responses, source=str(args.data))
-    study = analyze(responses, posthoc=args.posthoc, columns=columns, mixed=args.mixed)
+    study = analyze(responses, posthoc=args.posthoc, columns=columns)
     written = write_private(study, args.out, source=args.data.name)
     if args.json:
         print(json.dumps(to_json_dict(study), allow_nan=False))
