@@ -26,12 +26,12 @@ from app.agent.model import build_agent
 from app.agent.pose import PoseTrack
 from app.render.camera import preset
 from app.render.clock import SteppedClock
-from app.render.inputs import read_animation_file
+from synthesis.formats import read_animation
 from app.render.window import Window, WindowOptions, play
 from pathlib import Path
 
 model = build_agent()
-track = PoseTrack(model, read_animation_file(Path(sys.argv[1])))
+track = PoseTrack(model, read_animation(Path(sys.argv[1])))
 window = Window(model, WindowOptions(size=(320, 180), vsync=False))
 shots = []
 grab = lambda frame, seconds: shots.append(window.screenshot()) if frame == 3 else None
