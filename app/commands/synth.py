@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from app.errors import CommandError
+
+if TYPE_CHECKING:
+    from synthesis.model import Animation
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -70,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     if is_animation_file(args.input):  # a capture or another engine's file: converted as it is
         animation = read_animation(args.input)
         write_animation(animation, args.out)
-        print(f"wrote {args.out} ({animation.n_frames} frames at {animation.fps:g} fps)")
+        print(f"wrote {args.out} ({_written(animation, args.out)})")
         return 0
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
     performance = perform(
@@ -87,5 +91,13 @@ def run(args: argparse.Namespace) -> int:
     if args.report and performance.report is not None:
         print(json.dumps(performance.report.to_dict()))
     else:
-        print(f"wrote {args.out} ({animation.n_frames} frames at {args.fps:g} fps)")
+        print(f"wrote {args.out} ({_written(animation, args.out)})")
     return 0
+
+
+def _written(animation: Animation, out: Path) -> str:
+    """How the file holds the animation: Greta's files always play at 25 fps."""
+    if out.suffix.lower() in (".fap", ".bap"):
+        frames = round(animation.duration * 25.0)
+        return f"{frames} frames at Greta's 25 fps, from {animation.fps:g} fps"
+    return f"{animation.n_frames} frames at {animation.fps:g} fps"
