@@ -20,6 +20,7 @@ from synthesis.model import Animation, LaughRequest
 from synthesis.realize import RealizeReport, SelectionMethod, realize_with_report
 from synthesis.voice.contour import with_prosody
 from synthesis.voice.render import synthesize_laugh
+from synthesis.voice.voices import DEFAULT_VOICE, Room, VoiceName
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,6 +70,8 @@ def perform(
     selection: SelectionMethod = "viterbi",
     smoother: Smoother = "boundary",
     idle: bool = True,
+    voice: VoiceName = DEFAULT_VOICE,
+    room: Room = "small",
 ) -> Performance:
     """The motion and the sound of ``request``, on one contour and one clock.
 
@@ -86,8 +89,13 @@ def perform(
         no prosody), the voice's noise, jitter and shimmer, Perlin noise and idle motion.
     selection, smoother, idle
         As for :func:`synthesis.realize.realize`.
+    voice : {"female", "male"}
+        The laughter voice: the register of the natural contour (which the lips follow too)
+        and the timbre of the sound.
+    room : {"small", "none"}
+        The sound as heard in a small room, or dry (for a room that adds its own).
     """
-    voiced = with_prosody(request, seed=seed)
+    voiced = with_prosody(request, seed=seed, voice=voice)
     animation, report = None, None
     if model is not None:
         animation, report = realize_with_report(
@@ -95,5 +103,6 @@ def perform(
         )
     sound = None
     if sample_rate is not None:
-        sound = synthesize_laugh(voiced, sample_rate=sample_rate, seed=seed).astype(np.float32)
+        sound = synthesize_laugh(voiced, sample_rate=sample_rate, seed=seed, voice=voice, room=room)
+        sound = sound.astype(np.float32)
     return Performance(voiced, animation, sound, sample_rate or 0, report)

@@ -28,6 +28,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=0,
         help="seed of the natural contour (a request without prosody) and the voice's noise",
     )
+    parser.add_argument(
+        "--voice",
+        choices=("female", "male"),
+        default="female",
+        help="the laughter voice: register of the natural contour and vocal-tract length",
+    )
+    parser.add_argument(
+        "--room",
+        choices=("small", "none"),
+        default="small",
+        help="heard in a small room (default), or dry for a room that adds its own",
+    )
     parser.set_defaults(func=run)
 
 
@@ -42,7 +54,14 @@ def run(args: argparse.Namespace) -> int:
     request = read_request(args.input, wav=args.wav, intensity=args.intensity)
     from synthesis.perform import perform  # after reading: bad input fails fast
 
-    performance = perform(request, None, sample_rate=args.sample_rate, seed=args.seed)
+    performance = perform(
+        request,
+        None,
+        sample_rate=args.sample_rate,
+        seed=args.seed,
+        voice=args.voice,
+        room=args.room,
+    )
     write_wav(args.out, performance.voice(), args.sample_rate)
     print(f"wrote {args.out} ({request.duration:.2f} s, {len(request.phonemes)} phonemes)")
     return 0

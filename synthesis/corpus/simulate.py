@@ -89,14 +89,15 @@ def render_episode(
     Returns the request (carrying Praat's prosody), the 16 kHz audio and the motion track.
     """
     from synthesis.prosody import extract_prosody
-    from synthesis.voice import natural_prosody, synthesize_laugh
+    from synthesis.voice import VoiceName, natural_prosody, synthesize_laugh
 
     rng = np.random.default_rng(plan.seed)
     planned = natural_prosody(
         plan.phonemes, intensity=plan.intensity, f0_mean=subject.f0_mean, seed=plan.seed
     )
     voiced = LaughRequest(plan.phonemes, prosody=planned, intensity=plan.intensity)
-    audio = synthesize_laugh(voiced, sample_rate=AUDIO_RATE, seed=plan.seed)
+    voice: VoiceName = "female" if subject.sex == "female" else "male"
+    audio = synthesize_laugh(voiced, sample_rate=AUDIO_RATE, seed=plan.seed, voice=voice)
     # A recording is never digitally silent: microphone and room noise, about -75 dBFS.
     audio = audio + rng.normal(0.0, ROOM_NOISE_RMS, size=audio.size)
     measured, _ = fit_prosody(extract_prosody(audio, AUDIO_RATE), voiced.duration)

@@ -10,10 +10,21 @@ natural_prosody
     The pitch and energy contour of a laugh over given phonemes, when none was measured.
 measure_speed
     Seconds of laughter the voice renders per second of computation.
+VOICES, VoiceProfile, VoiceName
+    The two laughter voices ("female", "male") and what distinguishes them.
 """
 
 from synthesis.voice.contour import natural_prosody, with_prosody
 from synthesis.voice.render import synthesize_laugh
 from synthesis.voice.speed import measure_speed
+from synthesis.voice.voices import VOICES, VoiceName, VoiceProfile
 
-__all__ = ["measure_speed", "natural_prosody", "synthesize_laugh", "with_prosody"]
+__all__ = [
+    "VOICES",
+    "VoiceName",
+    "VoiceProfile",
+    "measure_speed",
+    "natural_prosody",
+    "synthesize_laugh",
+    "with_prosody",
+]

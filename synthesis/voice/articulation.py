@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Final, Literal
 
@@ -57,23 +57,45 @@ class Articulation:
     voiced: bool = True
     noise: float = 0.12
     burst: Burst = "none"
-    closing: float = 0.18
-    jitter: float = 0.008
-    shimmer: float = 0.05
+    closing: float = 0.14
+    jitter: float = 0.018
+    shimmer: float = 0.15
     highpass: float = 0.0
 
 
 _UPPER: Final = ((3600.0, 250.0), (4600.0, 300.0), (5600.0, 450.0))
 
+SCHWA: Final = ((620.0, 100.0), (1500.0, 120.0), (2600.0, 170.0))
+"""The central vowel (the ``vowel`` class): most laugh calls are close to it."""
+
+CENTRALISATION: Final = 0.6
+"""How far the F1 and F2 of a laugh's /a/, /e/, /i/, /o/ lie towards the central vowel, in log
+frequency: laughing vowels are only loosely articulated (Bachorowski, Smoski & Owren 2001;
+Szameitat et al. 2009), so the class keeps its quality without the distinct vowels that make a
+string of calls sound like speech."""
+
+
+def _laughing(formants: tuple[tuple[float, float], ...]) -> tuple[tuple[float, float], ...]:
+    """A vowel's formants as laughed: F1 and F2 moved :data:`CENTRALISATION` towards schwa."""
+    return tuple(
+        (f ** (1 - CENTRALISATION) * SCHWA[k][0] ** CENTRALISATION if k < 2 else f, b)
+        for k, (f, b) in enumerate(formants)
+    )
+
+
 ARTICULATIONS: Final[dict[str, Articulation]] = {
-    "a": Articulation(((850.0, 110.0), (1300.0, 120.0), (2800.0, 170.0), *_UPPER)),
-    "e": Articulation(((560.0, 90.0), (1850.0, 130.0), (2700.0, 170.0), *_UPPER)),
-    "ic": Articulation(((340.0, 80.0), (2350.0, 140.0), (3000.0, 200.0), *_UPPER), noise=0.1),
-    "o": Articulation(((560.0, 100.0), (920.0, 110.0), (2650.0, 170.0), *_UPPER)),
-    "vowel": Articulation(((620.0, 100.0), (1500.0, 120.0), (2600.0, 170.0), *_UPPER)),
+    "a": Articulation(_laughing(((850.0, 110.0), (1300.0, 120.0), (2800.0, 170.0), *_UPPER))),
+    "e": Articulation(_laughing(((560.0, 90.0), (1850.0, 130.0), (2700.0, 170.0), *_UPPER))),
+    "ic": Articulation(
+        _laughing(((340.0, 80.0), (2350.0, 140.0), (3000.0, 200.0), *_UPPER)), noise=0.1
+    ),
+    "o": Articulation(_laughing(((560.0, 100.0), (920.0, 110.0), (2650.0, 170.0), *_UPPER))),
+    "vowel": Articulation((*SCHWA, *_UPPER)),
     # A cackle is pressed and bright: a sharper glottal closure, less breath.
     "cackle": Articulation(
-        ((780.0, 100.0), (1750.0, 120.0), (2900.0, 160.0), *_UPPER), noise=0.06, closing=0.12
+        _laughing(((780.0, 100.0), (1750.0, 120.0), (2900.0, 160.0), *_UPPER)),
+        noise=0.06,
+        closing=0.12,
     ),
     # A grunt is low, lax and rough: wide bandwidths, a smooth closure, strong perturbation.
     "grunt": Articulation(
@@ -127,6 +149,16 @@ SILENT: Final[frozenset[str]] = frozenset({"silence", "glotstop"})
 H_MAX_SECONDS: Final = 0.2
 """A fricative shorter than this before a voiced call is its /h/ onset; longer ones (and any
 not followed by a call) are inhalations or exhalations with their own hiss."""
+
+
+def shaped(articulation: Articulation, *, formant_scale: float, opening: float) -> Articulation:
+    """``articulation`` in a vocal tract ``formant_scale`` times the reference's formants, its
+    mouth ``opening`` times as wide (F1 rises as the jaw drops)."""
+    formants = tuple(
+        (f * formant_scale * (opening if k == 0 else 1.0), b * formant_scale)
+        for k, (f, b) in enumerate(articulation.formants)
+    )
+    return replace(articulation, formants=formants)
 
 
 def resonator_sos(frequency: float, bandwidth: float, sample_rate: float) -> np.ndarray:

@@ -1,8 +1,9 @@
 """A natural pitch and energy contour for a laugh request that carries none.
 
 Laughter's F0 is high and falls across a bout (Bachorowski, Smoski & Owren 2001); each call
-rises briefly at its onset and falls to its end; energy pulses with the calls and falls with F0.
-The /h/ onsets, inhalations and bursts get quiet noise-level energy of their own.
+rises briefly at its onset and falls to its end; energy pulses with the calls (one smooth
+exhalation pulse per call) and falls with F0. The /h/ onsets swell from nothing into their
+call; inhalations and bursts get quiet noise-level energy of their own.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from synthesis.errors import SynthesisError
 from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme, Prosody
 from synthesis.phonemes import VOICED
 from synthesis.voice.articulation import H_MAX_SECONDS, SILENT, is_h
+from synthesis.voice.voices import DEFAULT_VOICE, VOICES, VoiceName, voice_profile
 
 BOUT_GAP_SECONDS = 0.45
 """A pause (or an inhalation) at least this long between two calls starts a new bout."""
@@ -29,34 +31,47 @@ CLASS_ENERGY = {"grunt": 0.7, "cackle": 1.1, "nasal": 0.45, "ic": 0.85}
 NOISE_ENERGY = {"ne": 0.2, "click": 0.35, "plosive": 0.3, "inhalation": 0.15, "h": 0.3}
 """Energy of unvoiced sounds relative to the bout's first call."""
 
-DEFAULT_F0_MEAN = 330.0
-"""Mean F0 (Hz) of the natural contour's bouts."""
+DEFAULT_F0_MEAN = VOICES[DEFAULT_VOICE].f0_mean
+"""Mean F0 (Hz) of the natural contour's bouts, that of the default voice."""
 
 
 def with_prosody(
-    request: LaughRequest, *, seed: int = 0, f0_mean: float = DEFAULT_F0_MEAN
+    request: LaughRequest,
+    *,
+    seed: int = 0,
+    f0_mean: float | None = None,
+    voice: VoiceName = DEFAULT_VOICE,
 ) -> LaughRequest:
     """``request`` carrying the prosody that both its lips and its voice follow.
 
     A request with measured prosody is returned as it is; one without gets the natural
-    contour of :func:`natural_prosody` for ``seed``. This is the only place a missing contour
-    is filled in: the realizer and the voice both call it with the performance's seed, so the
-    lips can never move on one contour while the sound follows another.
+    contour of :func:`natural_prosody` for ``seed``, in the register of ``voice`` (or at
+    ``f0_mean`` Hz when given). This is the only place a missing contour is filled in: the
+    realizer and the voice both call it with the performance's seed and voice, so the lips can
+    never move on one contour while the sound follows another.
     """
     if request.prosody is not None:
         return request
-    prosody = request_prosody(request, seed=seed, f0_mean=f0_mean)
+    prosody = request_prosody(request, seed=seed, f0_mean=f0_mean, voice=voice)
     return LaughRequest(request.phonemes, prosody=prosody, intensity=request.intensity)
 
 
 def request_prosody(
-    request: LaughRequest, *, seed: int = 0, f0_mean: float = DEFAULT_F0_MEAN
+    request: LaughRequest,
+    *,
+    seed: int = 0,
+    f0_mean: float | None = None,
+    voice: VoiceName = DEFAULT_VOICE,
 ) -> Prosody:
     """The prosody :func:`with_prosody` gives ``request``: its own, or the natural contour."""
+    profile = voice_profile(voice)
     if request.prosody is not None:
         return request.prosody
     return natural_prosody(
-        request.phonemes, intensity=request.intensity, f0_mean=f0_mean, seed=seed
+        request.phonemes,
+        intensity=request.intensity,
+        f0_mean=profile.f0_mean if f0_mean is None else f0_mean,
+        seed=seed,
     )
 
 
@@ -85,7 +100,8 @@ def natural_prosody(
     rate : float
         Frames per second of the returned prosody.
     f0_mean : float
-        Mean F0 of a bout, Hz (about 280 for men, 420 for women in laughter).
+        Mean F0 of a bout, Hz (about 280 for men, 420 for women in laughter: see
+        :data:`synthesis.voice.voices.VOICES`).
     seed : int
 
     Returns
@@ -112,7 +128,8 @@ def natural_prosody(
     energy = np.zeros(n_frames)
     position, bout_peak = _bout_positions(phonemes, bounds)
     span = 0.2 + 0.35 * intensity  # log-F0 fall over a bout: ~3.5 to ~9.5 semitones
-    loudness = 0.012 + 0.048 * intensity
+    # Frame RMS of a bout's first call: about -38 dBFS for a titter, -18 dBFS for a roar.
+    loudness = 0.012 + 0.108 * intensity
     for k, phoneme in enumerate(phonemes):
         frames = np.flatnonzero(segment == k)
         if frames.size == 0:
@@ -173,9 +190,9 @@ def _call_arc(u: np.ndarray) -> np.ndarray:
 
 
 def _call_envelope(u: np.ndarray) -> np.ndarray:
-    """Energy of a call: a fast attack (first 15 %), then a decay to a third at the end."""
-    attack = np.sin(0.5 * np.pi * np.clip(u / 0.15, 0, 1)) ** 2
-    return attack * (1.0 - 0.67 * np.clip((u - 0.15) / 0.85, 0, 1) ** 1.5)
+    """Energy of a call over its relative time ``u``: one smooth exhalation pulse, rising from
+    and falling back to nothing (a call is not a syllable cut off at its end)."""
+    return np.sin(np.pi * np.clip(u, 0, 1)) ** 1.2
 
 
 def _noise_envelope(phonemes: Sequence[Phoneme], k: int, u: np.ndarray) -> np.ndarray:
@@ -184,7 +201,7 @@ def _noise_envelope(phonemes: Sequence[Phoneme], k: int, u: np.ndarray) -> np.nd
     if label in SILENT:
         return np.zeros_like(u)
     if label == "fricative" and is_h(phonemes, k):
-        # Aspiration grows into the call it introduces.
-        return NOISE_ENERGY["h"] * (0.3 + 0.7 * u)
+        # Aspiration grows from nothing into the call it introduces.
+        return NOISE_ENERGY["h"] * np.sin(0.5 * np.pi * np.clip(u, 0, 1)) ** 2
     kind = "inhalation" if label == "fricative" else label
     return NOISE_ENERGY[kind] * np.sin(np.pi * np.clip(u, 0, 1)) ** 0.6

@@ -10,11 +10,14 @@ The pipeline, all vectorised over the whole request:
    mask, so formants glide over ~20 ms between classes instead of switching; noise sees the
    wider formants of an open glottis;
 4. a gain follows the requested energy (frame RMS), measured where the sources are active;
-5. silent classes are gated to exact zeros once the tract has rung out.
+5. silent classes are gated to exact zeros once the tract has rung out;
+6. the voice is heard in a small room (:mod:`synthesis.voice.voices`): the calls ring out
+   into the pauses between them for a fifth of a second, as they do for any listener.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -29,9 +32,20 @@ from synthesis.voice.articulation import (
     Articulation,
     articulation_sos,
     is_h,
+    shaped,
 )
-from synthesis.voice.contour import DEFAULT_F0_MEAN, request_prosody
+from synthesis.voice.contour import request_prosody
 from synthesis.voice.source import burst, glottal_source
+from synthesis.voice.voices import (
+    DEFAULT_VOICE,
+    ROOM_DECAY_SECONDS,
+    ROOM_DIRECT_TO_REVERBERANT_DB,
+    ROOM_TAIL_SECONDS,
+    Room,
+    VoiceName,
+    check_room,
+    voice_profile,
+)
 
 MIN_SAMPLE_RATE = 8000
 MAX_SAMPLE_RATE = 192000
@@ -70,7 +84,9 @@ def synthesize_laugh(
     *,
     sample_rate: int = 44100,
     seed: int = 0,
-    f0_mean: float = DEFAULT_F0_MEAN,
+    f0_mean: float | None = None,
+    voice: VoiceName = DEFAULT_VOICE,
+    room: Room = "small",
 ) -> np.ndarray:
     """The sound of a laugh request, from laughlab's parametric laughter voice.
 
@@ -81,7 +97,7 @@ def synthesize_laugh(
     unvoiced ones; pitch on frames of unvoiced classes is ignored. The loudness follows the
     request's energy as frame RMS, in absolute terms (so Praat measures it back), limited only
     to keep peaks below 0.99. Without prosody, :func:`~synthesis.voice.with_prosody` supplies
-    the natural contour of ``seed`` (the one the realizer moves the lips on for that seed);
+    the natural contour of ``seed`` and ``voice`` (the one the realizer moves the lips on);
     with prosody, the intensity only sets the voice quality (louder laughs are more pressed,
     softer ones breathier), since the measured energy already holds the loudness.
 
@@ -92,8 +108,15 @@ def synthesize_laugh(
         8000..192000 Hz.
     seed : int
         Seeds the noise, jitter and shimmer (and the natural contour): same seed, same samples.
-    f0_mean : float
-        Mean F0 (Hz) of the natural contour; unused when the request carries prosody.
+    f0_mean : float or None
+        Mean F0 (Hz) of the natural contour (None: the voice's); unused when the request
+        carries prosody.
+    voice : {"female", "male"}
+        The register of the natural contour and the length of the vocal tract.
+    room : {"small", "none"}
+        ``"small"``: heard in a small room, whose tail rings into the pauses for
+        :data:`~synthesis.voice.voices.ROOM_TAIL_SECONDS`; ``"none"``: the dry voice, exact
+        zeros in every pause once the tract has rung out (20 ms).
 
     Returns
     -------
@@ -103,20 +126,30 @@ def synthesize_laugh(
     Raises
     ------
     SynthesisError
-        For a sample rate or seed out of range, or voiced pitch outside 30..2000 Hz.
+        For a sample rate, seed, voice or room out of range, or voiced pitch outside
+        30..2000 Hz.
     """
     _check_options(request, sample_rate, seed)
-    prosody = request_prosody(request, seed=int(seed), f0_mean=f0_mean)
+    check_room(room)
+    profile = voice_profile(voice)
+    prosody = request_prosody(request, seed=int(seed), f0_mean=f0_mean, voice=voice)
     n = round(request.duration * sample_rate)
     plan = _plan(request, n, sample_rate)
     # A stream of its own, so the voice's noise does not repeat the contour's draws.
     rng = np.random.default_rng([int(seed), 1])
     voiced, noise, activity = _excitation(plan, prosody, request.intensity, sample_rate, rng)
-    voice = _vocal_tract(voiced, noise, plan, sample_rate)
+    # A louder laugh drops the jaw further: F1 from -15 % to +15 % (quantised, so filters cache).
+    opening = 0.85 + 0.3 * round(request.intensity * 20) / 20
+    tracts = {
+        name: shaped(articulation, formant_scale=profile.formant_scale, opening=opening)
+        for name, articulation in ARTICULATIONS.items()
+    }
+    voice_samples = _vocal_tract(voiced, noise, plan, tracts, sample_rate)
     target = _frames_to_samples(prosody.energy, prosody.rate, n, sample_rate)
-    samples = _follow_energy(voice, activity, target, sample_rate) * _silence_gate(
-        plan, sample_rate
-    )
+    samples = _follow_energy(voice_samples, activity, target, sample_rate)
+    samples *= _silence_gate(plan, sample_rate)
+    if room == "small":
+        samples = _in_room(samples, sample_rate, rng)
     peak = float(np.max(np.abs(samples), initial=0.0))
     if peak > PEAK_LIMIT:
         samples *= PEAK_LIMIT / peak
@@ -193,7 +226,7 @@ def _excitation(
         f0[on],
         sample_rate=sample_rate,
         # Loud laughs are pressed (a sharper closure), soft ones lax.
-        closing=closing[on] * (1.15 - 0.3 * intensity),
+        closing=closing[on] * (1.6 - intensity),
         jitter=jitter[on],
         shimmer=shimmer[on],
         rng=rng,
@@ -250,7 +283,11 @@ def _pitch_samples(prosody: Prosody, n: int, sample_rate: float) -> tuple[np.nda
 
 
 def _vocal_tract(
-    voiced: np.ndarray, noise: np.ndarray, plan: _Plan, sample_rate: float
+    voiced: np.ndarray,
+    noise: np.ndarray,
+    plan: _Plan,
+    tracts: dict[str, Articulation],
+    sample_rate: float,
 ) -> np.ndarray:
     """Filter both sources, gliding between the segments' filters.
 
@@ -263,7 +300,7 @@ def _vocal_tract(
     gap = round(RUN_GAP_SECONDS * sample_rate)
     for name in sorted(set(plan.filters)):
         weight = _smooth((names == name).astype(np.float64), GLIDE_SECONDS, sample_rate)
-        articulation = ARTICULATIONS.get(name, ARTICULATIONS["vowel"])
+        articulation = tracts.get(name, tracts["vowel"])
         if articulation.voiced:
             sos = articulation_sos(articulation, sample_rate)
             _filter_runs(output, voiced * weight, sos, gap=gap)
@@ -290,6 +327,31 @@ def _filter_runs(output: np.ndarray, source: np.ndarray, sos: np.ndarray, *, gap
     for start, stop in zip(starts, stops, strict=True):
         end = min(output.size, int(stop) + gap)
         output[start:end] += signal.sosfilt(sos, source[start:end])
+
+
+def _in_room(samples: np.ndarray, sample_rate: float, rng: np.random.Generator) -> np.ndarray:
+    """``samples`` as heard about a metre away in a small furnished room.
+
+    The direct sound plus a diffuse tail of exponentially decaying noise (the late reverberation
+    of a room, Schroeder 1962), :data:`~synthesis.voice.voices.ROOM_TAIL_SECONDS` long. The
+    response has unit energy, so the loudness stays the requested one.
+    """
+    length = round(ROOM_TAIL_SECONDS * sample_rate)
+    if samples.size == 0 or length < 2:
+        return samples
+    t = np.arange(length) / sample_rate
+    response = rng.standard_normal(length) * np.exp(-t / ROOM_DECAY_SECONDS)
+    response[0] = 0.0
+    reverberant = 10 ** (-ROOM_DIRECT_TO_REVERBERANT_DB / 10)
+    response *= math.sqrt(reverberant / float(np.sum(response**2)))
+    response[0] = 1.0
+    response /= math.sqrt(1.0 + reverberant)
+    heard = signal.oaconvolve(samples, response)[: samples.size]
+    # Exact zeros before the first sound and once the tail is over (the FFT leaves ~1e-17).
+    index = np.arange(samples.size)
+    last_sound = np.maximum.accumulate(np.where(samples != 0, index, -(10**12)))
+    heard[index - last_sound >= length] = 0.0
+    return heard
 
 
 def _follow_energy(

@@ -92,14 +92,14 @@ def burst(
     samples = np.zeros(length)
     active = np.zeros(length)
     if kind == "click":
-        start, decay, span = int(0.3 * length), 0.0008, 0.004
+        # A tongue click: a few milliseconds of damped noise, not an impulse.
+        start, attack, decay, span = int(0.3 * length), 0.0008, 0.003, 0.012
     else:
-        # Closure, then the release burst followed by a little aspiration.
-        start, decay, span = int(0.7 * length), 0.004, 0.03
+        # Closure, then a soft release that runs into a little aspiration.
+        start, attack, decay, span = int(0.6 * length), 0.002, 0.012, 0.05
     stop = min(length, start + max(1, round(span * sample_rate)))
     t = np.arange(stop - start) / sample_rate
-    samples[start:stop] = rng.standard_normal(stop - start) * np.exp(-t / decay)
-    if stop > start:
-        samples[start] += 3.0
+    envelope = np.sin(0.5 * np.pi * np.clip(t / attack, 0.0, 1.0)) ** 2 * np.exp(-t / decay)
+    samples[start:stop] = rng.standard_normal(stop - start) * envelope
     active[start:stop] = 1.0
     return samples, active

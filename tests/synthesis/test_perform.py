@@ -50,7 +50,8 @@ def _log_energy(sound: np.ndarray, n_frames: int) -> np.ndarray:
 def test_the_jaw_opens_with_the_voice_energy(
     model: LaughModel, laugh: LaughRequest, seed: int
 ) -> None:
-    performed = perform(laugh, model, fps=FPS, sample_rate=RATE, seed=seed, idle=False)
+    # The dry voice: a room's tail rings on after the mouth has closed, as any room does.
+    performed = perform(laugh, model, fps=FPS, sample_rate=RATE, seed=seed, idle=False, room="none")
     jaw = performed.motion().column("open_jaw")
     energy = _log_energy(performed.voice(), jaw.size)
     assert np.corrcoef(jaw, energy)[0, 1] > 0.7

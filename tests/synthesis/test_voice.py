@@ -221,7 +221,8 @@ def test_every_class_renders(rng: np.random.Generator) -> None:
     labels = list(PHONEMES)
     rng.shuffle(labels)
     phonemes = tuple(Phoneme(label, 0.15) for label in labels)
-    samples = synthesize_laugh(LaughRequest(phonemes), sample_rate=16000, seed=1)
+    # The dry voice: in a room, the pauses hold the room's tail (see test_voice_profiles.py).
+    samples = synthesize_laugh(LaughRequest(phonemes), sample_rate=16000, seed=1, room="none")
     assert np.isfinite(samples).all()
     starts = np.round(LaughRequest(phonemes).boundaries * 16000).astype(int)
     for k, label in enumerate(labels):
@@ -241,19 +242,19 @@ def test_silence_is_silent_and_sound_starts_with_its_phoneme() -> None:
         Phoneme("e", 0.2),
         Phoneme("glotstop", 0.1),
     )
-    samples = synthesize_laugh(LaughRequest(phonemes), sample_rate=16000)
+    samples = synthesize_laugh(LaughRequest(phonemes), sample_rate=16000, room="none")
     assert not samples[: int(0.2 * 16000)].any()
     assert np.abs(samples[int(0.21 * 16000) : int(0.23 * 16000)]).max() > 1e-3
     assert not samples[int(0.45 * 16000) : int(0.68 * 16000)].any()
     assert not samples[int(0.93 * 16000) :].any()
-    only_silence = synthesize_laugh(LaughRequest((Phoneme("silence", 0.4),)))
+    only_silence = synthesize_laugh(LaughRequest((Phoneme("silence", 0.4),)), room="none")
     assert only_silence.shape == (17640,)
     assert not only_silence.any()
 
 
 def test_unvoiced_frames_of_a_vowel_are_whispered() -> None:
     prosody = Prosody(100.0, np.zeros(40), np.full(40, 0.02))
-    samples = synthesize_laugh(LaughRequest((Phoneme("a", 0.4),), prosody=prosody))
+    samples = synthesize_laugh(LaughRequest((Phoneme("a", 0.4),), prosody=prosody), room="none")
     pitch, _ = praat_pitch(samples, 44100)
     assert np.sqrt(np.mean(samples**2)) > 0.01
     assert np.mean(pitch > 0) < 0.1
