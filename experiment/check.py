@@ -137,6 +137,11 @@ def check_database(config: StudyConfig, path: Path) -> str:
     problem = write_protection(path, info)
     if problem is not None:
         raise ExperimentError(problem)
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise ExperimentError(
+            f"{path}: its folder is not writable, and SQLite keeps the database's -wal and -shm"
+            " files beside it: no session can run there (export and analyze can read it)"
+        )
     with read_only(path) as connection:
         try:
             meta = dict(connection.execute("SELECT key, value FROM meta").fetchall())

@@ -214,19 +214,20 @@ def test_case03_a_second_writer_holding_the_lock_mid_session_loses_nothing(
 ) -> None:
     db, config = tmp_path / "study.db", studies / "riddles-fr.toml"
     holder = subprocess.Popen(
-        [PYTHON, "-c", HOLDER, str(db), "20", "3.5"], stdout=subprocess.PIPE, text=True
+        [PYTHON, "-c", HOLDER, str(db), "20", "2.5"], stdout=subprocess.PIPE, text=True
     )
     simulate = subprocess.run(
-        simulate_command(laughlab_script, config, db, speech_cache, 3),
+        simulate_command(laughlab_script, config, db, speech_cache, 2),
         capture_output=True, text=True, timeout=120, check=False,
     )  # fmt: skip
     output, _ = holder.communicate(timeout=60)
     assert holder.returncode == 0
     assert simulate.returncode == 0, simulate.stderr
     locked, after = (int(v) for v in output.split())
-    assert 20 <= locked == after < 3 * 36  # the lock was held mid-run, for 3.5 s
-    assert len(read(db, "SELECT * FROM answers")) == 3 * 36
-    assert read(db, "SELECT COUNT(*) FROM participants WHERE finished_at IS NOT NULL") == [(3,)]
+    assert 20 <= locked == after < 2 * 36  # the lock was held mid-run, for 2.5 s (> 2 s,
+    # the lock timeout that made laughlab 0.1 crash)
+    assert len(read(db, "SELECT * FROM answers")) == 2 * 36
+    assert read(db, "SELECT COUNT(*) FROM participants WHERE finished_at IS NOT NULL") == [(2,)]
 
 
 def test_case03_a_lock_held_too_long_is_one_clear_error(
