@@ -1,10 +1,15 @@
 """What the realizer lays over the three models: the Duchenne display, and how layers combine.
 
 The corpus holds lips, jaw, head and brows; laughter also shows on the face as the Duchenne
-display (lip corners pulled, cheeks raised, eyes squinted: AU12 + AU6, :func:`duchenne_face`),
-which grows with intensity and, above :data:`FROWN_FROM`, closes the eyes and lowers the brows
-into a frown. :class:`ChannelLayout` combines layers of channels (a laugh, idle motion, a smile)
-into one animation's columns, offline and frame by frame alike.
+display (Ekman, Davidson & Friesen 1990; Ruch & Ekman 2001): lip corners pulled up and back,
+cheeks raised, eyes squinted (AU12 + AU6), held through the whole laugh with onset and offset
+ramps (:func:`duchenne_face`). It grows with intensity — the eyes narrow at every intensity —
+and above :data:`FROWN_FROM` closes the eyes further and lowers the brows into a frown (AU4).
+The mouth's part follows the lips' own motion frame by frame (:func:`duchenne_mouth`): the
+corners rise as far as each call opens the jaw, so the corner pull wins over the jaw's pull
+down, and between the calls of a bout the lips stay parted. :class:`ChannelLayout` combines
+layers of channels (a laugh, idle motion, a smile) into one animation's columns, offline and
+frame by frame alike.
 """
 
 from __future__ import annotations
@@ -13,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from synthesis.faps import channel_unit
+from synthesis.faps import LIP_JAW_CHANNELS, channel_unit
 from synthesis.model import Animation, LaughRequest
 
 DUCHENNE_CHANNELS = (
@@ -21,10 +26,6 @@ DUCHENNE_CHANNELS = (
     "raise_r_cornerlip",
     "raise_l_cornerlip_o",
     "raise_r_cornerlip_o",
-    "stretch_l_cornerlip",
-    "stretch_r_cornerlip",
-    "stretch_l_cornerlip_o",
-    "stretch_r_cornerlip_o",
     "lift_l_cheek",
     "lift_r_cheek",
     "close_b_l_eyelid",
@@ -35,66 +36,170 @@ DUCHENNE_CHANNELS = (
     "squeeze_r_eyebrow",
     "raise_l_i_eyebrow",
     "raise_r_i_eyebrow",
+    "lower_t_midlip",
+    "lower_t_midlip_o",
+    "lower_t_lip_lm",
+    "lower_t_lip_rm",
+    "lower_t_lip_lm_o",
+    "lower_t_lip_rm_o",
 )
-CORNER_RAISE, CORNER_STRETCH = 140.0, 60.0
-"""Lip-corner pull (AU12) held through a laugh of intensity 1, on top of the lips' own motion:
-MNS- and MW-FAPU (the open jaw of a call pulls the corners down; the smile stays)."""
-CHEEK_LIFT = 220.0
+CORNER_RAISE = 110.0
+"""Lip-corner raise (AU12, MNS-FAPU) held through a laugh of intensity 1, on top of the lips'
+own motion."""
+CORNER_STRETCH = 110.0
+"""Least lip-corner stretch (AU12, MW-FAPU) while a laugh of intensity 1 is fully on: the
+corners are pulled back at least this far (a vowel's own stretch is not added to, or the skin
+beside the corners bunches until it folds)."""
+UPPER_LIP_RAISE = 45.0, 75.0
+"""Upper-lip raise (MNS-FAPU) at the middle and at the sides, held through a laugh of intensity
+1: the corner pull lifts the upper lip with it, baring the upper teeth and curving the mouth's
+outline upwards instead of leaving it a flat line."""
+CHEEK_LIFT = 230.0
 """Cheek raise (ENS-FAPU) of a laugh of intensity 1 at full activation (AU6)."""
-LOWER_LID_SQUINT = 330.0
+LOWER_LID_SQUINT = 360.0
 """Lower-lid raise (IRISD-FAPU) at intensity 1: the eye squint of AU6."""
-EYE_CLOSING = 520.0
-"""Upper-lid closure (IRISD-FAPU) reached at intensity 1: eyes half closed in strong laughs."""
+EYE_CLOSING = 300.0
+"""Upper-lid closure (IRISD-FAPU) at intensity 1, at every intensity: the eyes narrow from above
+as well as from below in any laugh."""
+STRONG_EYE_CLOSING = 200.0
+"""Further upper-lid closure reached at intensity 1 above :data:`FROWN_FROM`: eyes half closed."""
 FROWN_SQUEEZE, FROWN_LOWER = 45.0, -55.0
 """Brow squeeze (ES-FAPU) and inner-brow lowering (ENS-FAPU) at intensity 1 (AU4)."""
 FROWN_FROM = 0.6
-"""Intensity above which eyes close and brows frown (Niewiadomski & Pelachaud 2012)."""
-ONSET_S, OFFSET_S = 0.25, 0.6
+"""Intensity above which eyes close further and brows frown (Niewiadomski & Pelachaud 2012)."""
+ONSET_S, OFFSET_S = 0.15, 0.6
 IDLE_AMPLITUDE = 0.5
 """Breathing and idle head motion under a laugh (blinks stay whole)."""
+
+MOUTH_CHANNELS = (
+    "open_jaw",
+    "raise_l_cornerlip",
+    "raise_r_cornerlip",
+    "raise_l_cornerlip_o",
+    "raise_r_cornerlip_o",
+    "stretch_l_cornerlip",
+    "stretch_r_cornerlip",
+    "stretch_l_cornerlip_o",
+    "stretch_r_cornerlip_o",
+    "raise_b_lip_lm",
+    "raise_b_lip_rm",
+    "raise_b_lip_lm_o",
+    "raise_b_lip_rm_o",
+)
+"""Channels of :func:`duchenne_mouth`, which follows the lips' own motion frame by frame."""
+JAW_FLOOR = 150.0
+"""Least jaw opening (MNS-FAPU) while a laugh of intensity 1 is fully on: between calls of a
+bout the lips part but do not shut."""
+CORNER_JAW_LIFT = 0.18
+"""Corner raise (MNS-FAPU) per unit of jaw opening while the laugh is on: the jaw's rotation
+drags the corners down, so the corner pull grows with it and wins (no dropped, boxy mouth).
+Much more bunches the skin beside the corners until it folds over."""
+LOWER_LIP_CURVE = 0.35
+"""Share of the lower lip's midline drop taken back at its sides: its outline curves like a
+smile's (U-shaped) instead of dropping flat with the jaw."""
+
+
+def _loudness(request: LaughRequest, times: np.ndarray, *, width: int) -> np.ndarray:
+    """The calls' loudness in [0, 1] at ``times`` [shape=(T,)], smoothed over ``width`` frames
+    of the prosody (0 without prosody)."""
+    loudness = np.zeros_like(times)
+    if request.prosody is not None and request.prosody.n_frames:
+        prosody = request.prosody
+        level = np.log(np.maximum(prosody.energy, 1e-4) / 1e-4) / np.log(5e-2 / 1e-4)
+        kernel = np.hanning(width) / np.hanning(width).sum()
+        # Zero-padded like mode="same", but valid for laughs shorter than the kernel.
+        half = width // 2
+        padded = np.pad(np.clip(level, 0.0, 1.0), (half, width - 1 - half))
+        smooth = np.convolve(padded, kernel, mode="valid")
+        loudness = np.interp(times, np.arange(prosody.n_frames) / prosody.rate, smooth)
+    return loudness
+
+
+def envelope(request: LaughRequest, times: np.ndarray) -> np.ndarray:
+    """The laugh's slow envelope in [0, 1] [shape=(T,)]: raised-cosine onset, slower offset."""
+    rise = np.clip(times / ONSET_S, 0.0, 1.0)
+    fall = np.clip((request.duration - times) / OFFSET_S, 0.0, 1.0)
+    return np.sin(0.5 * np.pi * np.minimum(rise, fall)) ** 2
+
+
+def call_pulses(request: LaughRequest, times: np.ndarray) -> np.ndarray:
+    """Each call's exhalation pulse in [0, 1] at ``times`` [shape=(T,)] (70 ms smoothing)."""
+    return _loudness(request, times, width=7)
 
 
 def activation(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     """How much the face is 'in the laugh' at ``times``, in [0, 1] [shape=(T,)].
 
-    A slow envelope over the whole laugh (raised-cosine onset, slower offset), lifted by the
-    loudness of the calls so that cheeks and eyes pulse a little with them.
+    The slow :func:`envelope` over the whole laugh, lifted by the loudness of the calls so that
+    cheeks and eyes pulse a little with them.
     """
-    duration = request.duration
-    rise = np.clip(times / ONSET_S, 0.0, 1.0)
-    fall = np.clip((duration - times) / OFFSET_S, 0.0, 1.0)
-    envelope = np.sin(0.5 * np.pi * np.minimum(rise, fall)) ** 2
-    loudness = np.zeros_like(times)
-    if request.prosody is not None and request.prosody.n_frames:
-        prosody = request.prosody
-        level = np.log(np.maximum(prosody.energy, 1e-4) / 1e-4) / np.log(5e-2 / 1e-4)
-        kernel = np.hanning(15) / np.hanning(15).sum()
-        # Zero-padded like mode="same", but valid for laughs shorter than the kernel.
-        padded = np.pad(np.clip(level, 0.0, 1.0), (7, 7))
-        smooth = np.convolve(padded, kernel, mode="valid")
-        loudness = np.interp(times, np.arange(prosody.n_frames) / prosody.rate, smooth)
-    return envelope * (0.75 + 0.25 * loudness)
+    return envelope(request, times) * (0.75 + 0.25 * _loudness(request, times, width=15))
 
 
 def duchenne_face(request: LaughRequest, times: np.ndarray) -> np.ndarray:
-    """Cheeks, eyelids and frown of the laughing face [shape=(T, len(DUCHENNE_CHANNELS))]."""
-    a = activation(request, times) * request.intensity
+    """Corners, upper lip, cheeks, eyelids and frown of the laughing face
+    [shape=(T, len(DUCHENNE_CHANNELS))]."""
+    on = activation(request, times)
+    a = on * request.intensity
     strong = max(0.0, request.intensity - FROWN_FROM) / (1.0 - FROWN_FROM)
-    a_strong = activation(request, times) * strong
+    a_strong = on * strong
+    upper_middle, upper_sides = UPPER_LIP_RAISE
+    closing = EYE_CLOSING * a + STRONG_EYE_CLOSING * a_strong
     columns = [
         *[CORNER_RAISE * a] * 4,
-        *[CORNER_STRETCH * a] * 4,
-        CHEEK_LIFT * a,
-        CHEEK_LIFT * a,
-        LOWER_LID_SQUINT * a,
-        LOWER_LID_SQUINT * a,
-        EYE_CLOSING * a_strong,
-        EYE_CLOSING * a_strong,
-        FROWN_SQUEEZE * a_strong,
-        FROWN_SQUEEZE * a_strong,
-        FROWN_LOWER * a_strong,
-        FROWN_LOWER * a_strong,
+        *[CHEEK_LIFT * a] * 2,
+        *[LOWER_LID_SQUINT * a] * 2,
+        *[closing] * 2,
+        *[FROWN_SQUEEZE * a_strong] * 2,
+        *[FROWN_LOWER * a_strong] * 2,
+        *[-upper_middle * a] * 2,
+        *[-upper_sides * a] * 4,
     ]
+    return np.column_stack(columns)
+
+
+_LIPS = {name: LIP_JAW_CHANNELS.index(name) for name in LIP_JAW_CHANNELS}
+
+
+def duchenne_mouth(lips: np.ndarray, on: np.ndarray, intensity: float) -> np.ndarray:
+    """What the Duchenne display does to the lips' own motion, frame by frame.
+
+    Parameters
+    ----------
+    lips : np.ndarray [shape=(T, len(LIP_JAW_CHANNELS))]
+        The lip/jaw values of the frames (the contextual Gaussian means).
+    on : np.ndarray [shape=(T,)]
+        The laugh's :func:`activation` at those frames.
+    intensity : float
+
+    Returns
+    -------
+    np.ndarray [shape=(T, len(MOUTH_CHANNELS))]
+        Added to the lips: the jaw kept open to :data:`JAW_FLOOR`, corners pulled up as far
+        as the jaw opens (and never pulled down by the lips' own motion) and back to at least
+        :data:`CORNER_STRETCH`, the lower lip's sides raised towards a smile's curve.
+    """
+    a = on * intensity
+    jaw = lips[:, _LIPS["open_jaw"]]
+    floor = np.maximum(JAW_FLOOR * a - jaw, 0.0)
+    opening = np.maximum(jaw + floor, 0.0)
+    columns = [floor]
+    for name in (
+        "raise_l_cornerlip",
+        "raise_r_cornerlip",
+        "raise_l_cornerlip_o",
+        "raise_r_cornerlip_o",
+    ):
+        dropped = np.maximum(-lips[:, _LIPS[name]], 0.0)
+        columns.append(on * (dropped + CORNER_JAW_LIFT * opening))
+    for name in (
+        "stretch_l_cornerlip", "stretch_r_cornerlip", "stretch_l_cornerlip_o",
+        "stretch_r_cornerlip_o",
+    ):  # fmt: skip
+        columns.append(np.maximum(CORNER_STRETCH * a - lips[:, _LIPS[name]], 0.0))
+    # raise_b_lip_lm, _rm follow the inner contour's middle, their _o pair the outer's
+    for middle in ("raise_b_midlip", "raise_b_midlip", "raise_b_midlip_o", "raise_b_midlip_o"):
+        columns.append(on * LOWER_LIP_CURVE * np.maximum(-lips[:, _LIPS[middle]], 0.0))
     return np.column_stack(columns)
 
 

@@ -12,7 +12,10 @@ of time, all cheap) — and then computes frames as the laugh's time advances:
    final;
 3. torso and shoulders: the PD controllers stepped on those frames' head pitch;
 
-then the layers are combined by one :class:`~synthesis.layers.ChannelLayout`. The offline
+and over them what the corpus cannot hold (:mod:`synthesis.layers`, the Duchenne display, its
+mouth following the lips of those frames; :mod:`synthesis.body.laughing`, the laughing body,
+whose head lift the PD controllers follow too); then the layers are combined by one
+:class:`~synthesis.layers.ChannelLayout`. The offline
 :func:`synthesis.realize.realize` is this stream asked for all its frames at once, so a live
 agent and an exported file show the same laugh by construction.
 """
@@ -24,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from synthesis.body import BodyController
+from synthesis.body.laughing import LAUGHING_BODY_CHANNELS, PD_DISPLAY_GAIN, laughing_body
 from synthesis.bundle import LaughModel
 from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS, body_channels
@@ -31,7 +35,15 @@ from synthesis.headbrow.library import HEAD_BROW_CHANNELS
 from synthesis.headbrow.online import OnlineSelection
 from synthesis.headbrow.synthesize import DEFAULT_SMOOTHING_S, sample_selection
 from synthesis.idle import IdleMotion
-from synthesis.layers import DUCHENNE_CHANNELS, IDLE_AMPLITUDE, ChannelLayout, duchenne_face
+from synthesis.layers import (
+    DUCHENNE_CHANNELS,
+    IDLE_AMPLITUDE,
+    MOUTH_CHANNELS,
+    ChannelLayout,
+    activation,
+    duchenne_face,
+    duchenne_mouth,
+)
 from synthesis.lipjaw.model import Smoother
 from synthesis.model import LaughRequest, check_fps
 from synthesis.voice.contour import with_prosody
@@ -119,8 +131,19 @@ class LaughStream:
         self._head_brow_ready = 0
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
         self._body = BodyController(fps=self.fps, gains=model.body, seed=options.seed)
-        layers = [LIP_JAW_CHANNELS, HEAD_BROW_CHANNELS, body_channels(), DUCHENNE_CHANNELS]
-        fixed = [duchenne_face(self.request, self.times)]
+        layers = [
+            LIP_JAW_CHANNELS,
+            MOUTH_CHANNELS,
+            HEAD_BROW_CHANNELS,
+            body_channels(),
+            DUCHENNE_CHANNELS,
+            LAUGHING_BODY_CHANNELS,
+        ]
+        self._activation = activation(self.request, self.times)
+        laughing = laughing_body(self.request, self.times)
+        # the PD controllers follow the head as it is shown: the synthesized pitch and the lift
+        self._head_lift = laughing[:, LAUGHING_BODY_CHANNELS.index("head_pitch")]
+        fixed = [duchenne_face(self.request, self.times), laughing]
         if idle:
             motion = IdleMotion(options.seed, amplitude=IDLE_AMPLITUDE)
             layers.append(motion.channels)
@@ -161,10 +184,12 @@ class LaughStream:
         else:
             window = self._lips.window(rows)
             lips = self.model.lipjaw.means(window.theta, window.frames)
+        mouth = duchenne_mouth(lips, self._activation[rows], self.request.intensity)
         self._sample_head_brow(stop - 1)
         head_brow = self._head_brow[rows]
-        body = self._body.steps(head_brow[:, self._pitch])
-        layers = [lips, head_brow, body, *(values[rows] for values in self._fixed)]
+        shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
+        body = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
+        layers = [lips, mouth, head_brow, body, *(values[rows] for values in self._fixed)]
         self._next = stop
         block = self._layout.apply(layers)
         for _ in range(stop - first):

@@ -43,6 +43,11 @@ class AgentModel:
         return positions
 
 
+CORNER_SHADING = 0.35
+"""Share of the lip corners' linearised normal change that shades the skin: the folds of a
+smile stay soft, with no dark creases beside the corners of a laugh."""
+
+
 def _parts(style: Style) -> tuple[list[tuple[str, Part]], dict[str, np.ndarray]]:
     skin, tags = head.build_head(style)
     parts = [
@@ -88,4 +93,8 @@ def _build(style: Style) -> AgentModel:
     positions = mesh.positions[face_vertices]
     basis = faps.displacement_basis(positions, tags)
     normals = faps.normal_basis(mesh.positions, mesh.triangles, mesh.normals, basis, face_vertices)
+    # A laugh pulls the corners about 1 cm, far past where their normals' linearisation holds:
+    # the linear sum would shade dark creases and a grey shadow around the mouth.
+    corners = [k for k, name in enumerate(faps.BASIS_FAPS) if "cornerlip" in name]
+    normals[corners] *= CORNER_SHADING
     return AgentModel(mesh, style, faps.BASIS_FAPS, face_vertices, basis, normals)

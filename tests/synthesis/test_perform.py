@@ -71,9 +71,11 @@ def test_lips_and_voice_use_the_contour_of_the_same_seed(
     np.testing.assert_array_equal(performed.request.prosody.pitch, contour.pitch)
     np.testing.assert_array_equal(performed.request.prosody.energy, contour.energy)
     # The realizer alone, given the seed, moves the lips on that seed's contour...
-    lips = realize(laugh, model, fps=FPS, seed=seed, idle=False).column("open_jaw")
+    # (the lower lip's middle: only the lip/jaw model moves it; the Duchenne display holds
+    # the jaw open between calls)
+    lips = realize(laugh, model, fps=FPS, seed=seed, idle=False).column("raise_b_midlip")
     voiced = LaughRequest(laugh.phonemes, prosody=contour, intensity=laugh.intensity)
-    expected = model.lipjaw.predict(voiced, fps=FPS).column("open_jaw")
+    expected = model.lipjaw.predict(voiced, fps=FPS).column("raise_b_midlip")
     np.testing.assert_allclose(lips, expected, atol=1e-9)
     # ...and the voice alone, given the seed, renders the same contour.
     np.testing.assert_array_equal(
