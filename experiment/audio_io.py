@@ -132,6 +132,14 @@ class AudioOutput:
             self.started_dac_time = None
             self._finished.clear()
 
+    def position(self) -> float | None:
+        """Seconds of the current sound that have reached the converter, on the stream's own
+        clock (None until its first sample has): the one playback clock of laughlab."""
+        started = self.started_dac_time
+        if started is None:
+            return None
+        return max(0.0, float(self.stream.time) - started)
+
     @property
     def playing(self) -> bool:
         """A sound is playing or just ended (the listener ignores the microphone meanwhile)."""

@@ -175,10 +175,10 @@ class Sound:
         output = self.output
         if output is None or self._duration == 0.0:
             return wall
-        started = output.started_dac_time
-        if started is None:
+        heard = output.position()
+        if heard is None:
             return wall - START_TIMEOUT_S if wall > START_TIMEOUT_S else 0.0
-        return max(0.0, float(output.stream.time) - started)
+        return heard
 
     @property
     def agent_playing(self) -> bool:

@@ -44,34 +44,32 @@ class WallClock:
 
 
 class AudioClock:
-    """Plays mono ``samples`` through sounddevice; the time is the playback position.
+    """Plays mono ``samples`` on an :class:`~experiment.audio_io.AudioOutput`; the time is its
+    playback position (:meth:`~experiment.audio_io.AudioOutput.position`, the desktop's too).
 
-    The output stream's callback copies prepared samples only (no allocation beyond the
-    block), and counts frames handed to the device; ``now`` converts that count, minus the
-    device's reported output latency, to seconds, so the face stays on the sound it hears.
+    The output's callback copies prepared samples only; the position is the stream's own clock
+    since the sound's first sample reached the converter, so the face stays on the sound it
+    hears. Before that, the time is 0.
+
+    Raises
+    ------
+    ExperimentError
+        No output device.
     """
 
-    def __init__(self, samples: np.ndarray, sample_rate: int) -> None:
-        import sounddevice as sd
+    def __init__(
+        self, samples: np.ndarray, sample_rate: int, *, device: str = "", latency: float = 0.3
+    ) -> None:
+        from experiment.audio_io import AudioOutput
 
-        self._samples = np.asarray(samples, dtype=np.float32)
-        self._rate = sample_rate
-        self._position = 0
-        self._stream = sd.OutputStream(
-            samplerate=sample_rate, channels=1, dtype="float32", callback=self._fill
-        )
-        self._latency = float(self._stream.latency)
-        self._stream.start()
-
-    def _fill(self, out: np.ndarray, frames: int, _time: object, _status: object) -> None:
-        chunk = self._samples[self._position : self._position + frames]
-        out[: len(chunk), 0] = chunk
-        out[len(chunk) :, 0] = 0.0
-        self._position += frames
+        # Playing back, not answering: a deep buffer rides out a busy render loop (the
+        # position is the converter's, so the face still follows what is heard).
+        self._output = AudioOutput(device, sample_rate=sample_rate, latency=latency)
+        self._output.play(np.asarray(samples, dtype=np.float32))
 
     def now(self) -> float:
-        return max(self._position / self._rate - self._latency, 0.0)
+        heard = self._output.position()
+        return 0.0 if heard is None else heard
 
     def close(self) -> None:
-        self._stream.stop()
-        self._stream.close()
+        self._output.close()
