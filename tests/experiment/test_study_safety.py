@@ -30,6 +30,7 @@ from experiment.storage import (
 
 Cli = Callable[..., subprocess.CompletedProcess[str]]
 PYTHON = sys.executable
+LAUGHLAB = Path(sys.executable).parent / "laughlab"
 
 
 def one_error_line(result: subprocess.CompletedProcess[str]) -> str:
@@ -370,8 +371,6 @@ def analyzed(
 ) -> tuple[Path, subprocess.CompletedProcess[str]]:
     """A study in a file with an odd name, and ``laughlab analyze`` run on it (once), with a
     home folder of its own."""
-    from tests.experiment.conftest import LAUGHLAB
-
     folder = tmp_path_factory.mktemp("odd")
     rated_study(folder / ODD_NAME, french, 8)
     home = folder / "home"  # where matplotlib would write its cache
@@ -787,8 +786,6 @@ def test_case15_simulate_and_analyze_write_nothing_outside_their_files(
     studies: Path,
     analyzed: tuple[Path, subprocess.CompletedProcess[str]],
 ) -> None:
-    from tests.experiment.conftest import LAUGHLAB
-
     home, temporary, cache = tmp_path / "home", tmp_path / "tmp", tmp_path / "xdg-cache"
     for folder in (home, temporary):
         folder.mkdir()
