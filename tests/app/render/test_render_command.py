@@ -7,12 +7,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import moderngl
 import numpy as np
 import pytest
 from PIL import Image
 
+from app.agent.model import AgentModel
+from app.agent.pose import PoseTrack
+from app.render.camera import preset
+from app.render.offscreen import OffscreenRenderer
 from app.render.video import probe
-from synthesis.formats import write_animation
+from synthesis.formats import read_animation, write_animation
 from synthesis.model import Animation, Track
 from synthesis.resources import ASSETS
 
@@ -33,14 +38,30 @@ def _animation_file(folder: Path, rng: np.random.Generator) -> Path:
     return path
 
 
-def test_render_png_contact_sheet(tmp_path: Path, rng: np.random.Generator) -> None:
+def test_render_png_contact_sheet(
+    tmp_path: Path, rng: np.random.Generator, model: AgentModel, gl_context: moderngl.Context
+) -> None:
+    """Eight frames spread over the animation, each the agent's pose at that frame."""
     out = tmp_path / "sheet.png"
-    result = _run(
-        "render", str(_animation_file(tmp_path, rng)), "--out", str(out), "--size", "160x90"
-    )
+    source = _animation_file(tmp_path, rng)
+    result = _run("render", str(source), "--out", str(out), "--size", "160x90")
     assert result.returncode == 0, result.stderr
     with Image.open(out) as image:
         assert image.size == (4 * 160 + 5 * 4, 2 * 90 + 3 * 4)
+        sheet = np.asarray(image.convert("RGB")).astype(int)
+    track = PoseTrack(model, read_animation(source))
+    renderer = OffscreenRenderer(model, (160, 90), samples=4, ctx=gl_context)
+    try:
+        for index, frame in enumerate(np.linspace(0, track.n_frames - 1, 8).round().astype(int)):
+            row, column = divmod(index, 4)
+            top, left = 4 + row * (90 + 4), 4 + column * (160 + 4)
+            tile = sheet[top : top + 90, left : left + 160]
+            expected = renderer.render(track.pose(int(frame)), preset("front")).astype(int)
+            assert np.abs(tile - expected).mean() < 1.0, f"tile {index} is not frame {frame}"
+    finally:
+        renderer.release()
+    first, last = sheet[4 : 4 + 90, 4 : 4 + 160], sheet[98 : 98 + 90, 496 : 496 + 160]
+    assert np.abs(first - last).mean() > 0.1  # the jaw has opened (a small face at 160x90)
 
 
 def test_render_mp4_has_video_and_audio_of_the_laugh(tmp_path: Path) -> None:
