@@ -31,6 +31,10 @@ CLASS_ENERGY = {"grunt": 0.7, "cackle": 1.1, "nasal": 0.45, "ic": 0.85}
 NOISE_ENERGY = {"ne": 0.2, "click": 0.35, "plosive": 0.3, "inhalation": 0.15, "h": 0.3}
 """Energy of unvoiced sounds relative to the bout's first call."""
 
+BOUT_FALL = (0.2, 0.35)
+"""Log-F0 fall from a bout's first call to its last, at intensity 0, and its growth up to
+intensity 1 (~3.5 to ~9.5 semitones)."""
+
 DEFAULT_F0_MEAN = VOICES[DEFAULT_VOICE].f0_mean
 """Mean F0 (Hz) of the natural contour's bouts, that of the default voice."""
 
@@ -127,7 +131,7 @@ def natural_prosody(
     pitch = np.zeros(n_frames)
     energy = np.zeros(n_frames)
     position, bout_peak = _bout_positions(phonemes, bounds)
-    span = 0.2 + 0.35 * intensity  # log-F0 fall over a bout: ~3.5 to ~9.5 semitones
+    span = BOUT_FALL[0] + BOUT_FALL[1] * intensity
     # Frame RMS of a bout's first call: about -38 dBFS for a titter, -18 dBFS for a roar.
     loudness = 0.012 + 0.108 * intensity
     for k, phoneme in enumerate(phonemes):
