@@ -36,7 +36,7 @@ COMMAND_MODULES = (
     "demo",
     "bench",
 )
-"""Modules of :mod:`app.commands`, in the order ``--help`` lists them; missing ones are skipped."""
+"""Modules of :mod:`app.commands`, in the order ``--help`` lists them."""
 
 EXIT_USAGE = 2
 
@@ -59,13 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"app.commands.{name}")
-        except ModuleNotFoundError as error:
-            if error.name != f"app.commands.{name}":
-                raise
-            continue
-        module.register(subparsers)
+        importlib.import_module(f"app.commands.{name}").register(subparsers)
     return parser
 
 

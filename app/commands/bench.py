@@ -12,7 +12,6 @@ import time
 from typing import Any
 
 from app.benchmarks import BENCHMARK_MODULES
-from app.errors import CommandError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -42,14 +41,7 @@ def run(args: argparse.Namespace) -> int:
     areas = args.only or list(BENCHMARK_MODULES)
     results: dict[str, Any] = {}
     for area in areas:
-        try:
-            module = importlib.import_module(f"app.benchmarks.{area}")
-        except ModuleNotFoundError as error:
-            if error.name != f"app.benchmarks.{area}":
-                raise
-            if args.only:
-                raise CommandError(f"benchmark area {area!r} is not available yet") from None
-            continue
+        module = importlib.import_module(f"app.benchmarks.{area}")
         started = time.perf_counter()
         print(f"bench: {area} ...", file=sys.stderr, flush=True)
         results.update(module.run(quick=args.quick))
