@@ -20,11 +20,23 @@ from synthesis.phonemes import normalize_label
 MAX_REQUEST_SECONDS = 600.0
 """Longest laugh request accepted (10 minutes): longer input is almost surely a unit mistake."""
 
+MAX_PHONEMES = 5000
+"""Most pseudo-phonemes in one request: a 10-minute laugh at 8 segments a second (laughs have
+4–5 calls a second, each a call and an onset). More is not a laugh, and would cost minutes."""
+
 PROSODY_RATE = 100.0
 """Frames per second of prosody as Praat computes it for laughlab (10 ms steps)."""
 
 MIN_FPS, MAX_FPS = 1.0, 1000.0
 """Frame rates laughlab synthesizes, renders and reads motion at."""
+
+
+def check_phoneme_count(count: int) -> None:
+    """Refuse a request of more than :data:`MAX_PHONEMES` segments (readers call it early)."""
+    if count > MAX_PHONEMES:
+        raise SynthesisError(
+            f"{count} pseudo-phonemes are more than a laugh request may hold ({MAX_PHONEMES})"
+        )
 
 
 def check_fps(fps: object) -> float:
@@ -71,6 +83,11 @@ class Phoneme:
         duration = float(self.duration)
         if not math.isfinite(duration) or duration <= 0:
             raise SynthesisError(f"duration={self.duration!r} must be > 0 (phoneme {self.label!r})")
+        if duration > MAX_REQUEST_SECONDS:
+            raise SynthesisError(
+                f"duration={duration:.4g} s is longer than {MAX_REQUEST_SECONDS:.0f} s, the most "
+                f"a laugh request may last (phoneme {self.label!r})"
+            )
         object.__setattr__(self, "duration", duration)
 
 
@@ -148,6 +165,7 @@ class LaughRequest:
         phonemes = tuple(self.phonemes)
         if not phonemes:
             raise SynthesisError("a laugh request needs at least one phoneme (got 0)")
+        check_phoneme_count(len(phonemes))
         for i, phoneme in enumerate(phonemes):
             if not isinstance(phoneme, Phoneme):
                 raise SynthesisError(f"phoneme {i} must be a Phoneme, got {phoneme!r}")
@@ -202,6 +220,8 @@ class LaughRequest:
         phonemes = []
         previous_end = 0.0
         for i, (start, end, label) in enumerate(intervals):
+            if i == MAX_PHONEMES:
+                check_phoneme_count(i + 1)
             name = names[i] if names is not None else f"segment {i + 1}"
             if not (math.isfinite(start) and math.isfinite(end)):
                 raise SynthesisError(f"{name} has a non-finite time ({start!r}, {end!r})")

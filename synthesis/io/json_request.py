@@ -20,7 +20,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.io._common import RequestParts, quote, read_text
-from synthesis.model import LaughRequest, Phoneme, Prosody
+from synthesis.model import LaughRequest, Phoneme, Prosody, check_phoneme_count
 
 MIN_RATE, MAX_RATE = 1.0, 1000.0
 """Prosody frame rates accepted (frames per second); laughlab's own is 100."""
@@ -92,6 +92,7 @@ def _object(value: Any, where: str, keys: frozenset[str]) -> dict[str, Any]:
 def _phonemes(value: Any) -> tuple[Phoneme, ...]:
     if not isinstance(value, list):
         raise SynthesisError(f'"phonemes" must be a list, got {_kind(value)} ({quote(value)})')
+    check_phoneme_count(len(value))
     phonemes = []
     for i, item in enumerate(value):
         where = f"phonemes[{i}]"
