@@ -23,7 +23,7 @@ from synthesis.model import LaughRequest, Phoneme
 def ten_second_laughs(count: int, *, seed: int = 0) -> list[LaughRequest]:
     """Laughs of 10 s drawn from the simulated corpus's grammar, with the voice's prosody."""
     from synthesis.corpus.grammar import CallSampler, episode_phonemes, subject_style
-    from synthesis.realize import with_prosody
+    from synthesis.voice import with_prosody
 
     rng = np.random.default_rng(seed)
     style, calls = subject_style(rng), CallSampler(rng)
