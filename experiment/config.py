@@ -11,12 +11,14 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 from experiment._toml import Table
 from experiment.design import CONDITIONS, ITEMS, Condition, Role
 from experiment.errors import ExperimentError
 from experiment.ids import check_participant_id, shown
 from experiment.orders import ALTERNATING_ORDERS, check_order
+from synthesis.voice.voices import VOICES, VoiceName
 
 LAUGHS = Path(__file__).resolve().parents[1] / "assets" / "laughs"
 """The shipped reaction laughs (``reaction-short.json``, ``reaction-long.json``)."""
@@ -101,6 +103,7 @@ class AgentConfig:
     speaks_laugh: Path = LAUGHS / "reaction-short.json"
     listens_laugh: Path = LAUGHS / "reaction-long.json"
     smile_s: float = 2.5
+    laugh_voice: VoiceName = "female"
 
 
 @dataclass(frozen=True, slots=True)
@@ -381,6 +384,9 @@ def _agent(table: Table, base: Path) -> AgentConfig:
         speaks_laugh=table.path("speaks_laugh", base=base) or default.speaks_laugh,
         listens_laugh=table.path("listens_laugh", base=base) or default.listens_laugh,
         smile_s=table.number("smile_s", default.smile_s, positive=True, high=60.0),
+        laugh_voice=cast(
+            VoiceName, table.choice("laugh_voice", tuple(VOICES), default.laugh_voice)
+        ),
     )
     for key in ("speaks_laugh", "listens_laugh"):
         laugh = getattr(config, key)

@@ -21,6 +21,7 @@ from synthesis.bundle import LaughModel
 from synthesis.expressions import SmileKind, smile
 from synthesis.speech import speech_motion
 from synthesis.timeline import compose
+from synthesis.voice.voices import VoiceName
 
 FPS = 60.0
 """Frame rate of the prepared motion (the display's rate; the renderer picks by time)."""
@@ -70,13 +71,20 @@ def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) 
     return Cue(motion.names, motion.values, fps, sound, sample_rate)
 
 
-def laughing(request_path: Path, model: LaughModel, *, sample_rate: int, fps: float = FPS) -> Cue:
+def laughing(
+    request_path: Path,
+    model: LaughModel,
+    *,
+    sample_rate: int,
+    fps: float = FPS,
+    voice: VoiceName = "female",
+) -> Cue:
     """A laugh from its request file, performed: the realizer's motion and the laughter voice."""
     from synthesis.io import read_request
     from synthesis.perform import perform
 
     performed = perform(
-        read_request(request_path), model, fps=fps, sample_rate=sample_rate, idle=False
+        read_request(request_path), model, fps=fps, sample_rate=sample_rate, idle=False, voice=voice
     )
     animation = performed.animation
     assert animation is not None  # a model was given
@@ -115,7 +123,7 @@ def prepare_media(
             )
     agent = config.agent
     laughs = {
-        path: laughing(path, model, sample_rate=sample_rate)
+        path: laughing(path, model, sample_rate=sample_rate, voice=agent.laugh_voice)
         for path in dict.fromkeys((agent.speaks_laugh, agent.listens_laugh))
     }
     return Media(speech, laughs, smiling(agent.smile_s))
