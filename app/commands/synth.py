@@ -54,6 +54,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="seed of the natural contour (a request without prosody), the noise and idle motion",
     )
     parser.add_argument("--report", action="store_true", help="print a JSON report line")
+    parser.add_argument(
+        "--voice",
+        choices=("female", "male"),
+        default="female",
+        help="the laughter voice whose natural contour the lips follow (a request without prosody)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -85,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         selection=args.selection,
         smoother=args.smoother,
         seed=args.seed,
+        voice=args.voice,
     )
     animation = performance.motion()
     write_animation(animation, args.out)

@@ -142,3 +142,22 @@ def test_laugh_audio_takes_the_voice(tmp_path: Path) -> None:
         outputs[voice], _ = read_audio(out)
     f0 = {voice: np.median(praat_f0(x)[0][praat_f0(x)[0] > 0]) for voice, x in outputs.items()}
     assert f0["female"] > 1.3 * f0["male"]
+
+
+def test_synth_takes_the_voice_whose_contour_the_lips_follow(tmp_path: Path) -> None:
+    request = tmp_path / "laugh.json"
+    request.write_text(
+        '{"phonemes": [{"label": "fricative", "duration": 0.06}, {"label": "a", "duration": 0.3}]}'
+    )
+    motions = {}
+    for voice in ("female", "male"):
+        out = tmp_path / f"{voice}.npz"
+        assert main(["synth", str(request), "--out", str(out), "--voice", voice]) == 0
+        with np.load(out) as data:
+            motions[voice] = {key: data[key] for key in data.files}
+    assert motions["female"].keys() == motions["male"].keys()
+    assert any(
+        not np.array_equal(motions["female"][key], motions["male"][key])
+        for key in motions["female"]
+        if motions["female"][key].dtype.kind == "f"
+    )
