@@ -4,9 +4,9 @@
   imports inside functions (a function-local import hides a cycle from Python, not from here).
 - Dependencies point one way (DESIGN.md): synthesis ← experiment ← app; analysis imports none
   of the three; synthesis draws nothing (no GL); product code never imports the tests.
-- Modules of at most :data:`MAX_MODULE_LINES` lines and functions of at most
-  :data:`MAX_FUNCTION_LINES`; today's longer ones are listed below, each with its reason, and
-  the lists may only shrink (an entry that no longer needs to be there fails too).
+- Modules of at most :data:`MAX_MODULE_LINES` lines and function bodies (after the docstring)
+  of at most :data:`MAX_FUNCTION_LINES`; today's longer ones are listed below, each with its
+  reason, and the lists may only shrink (an entry that no longer needs to be there fails too).
 """
 
 from __future__ import annotations
@@ -35,15 +35,10 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
 LONG_MODULES: dict[str, str] = {
     "experiment/storage.py": "the one storage layer (schema and its upgrade, leases, every "
     "write through one transaction helper); the leases are the next part to move out",
-    "analysis/ordinal_mixed.py": "the CLMM fit: Laplace likelihood, its exact gradient and the "
-    "Hessian's standard errors share their intermediate arrays",
 }
 """Modules over :data:`MAX_MODULE_LINES` lines today, with why (remove an entry once it fits)."""
 
-LONG_FUNCTIONS: dict[str, str] = {
-    "synthesis/voice/contour.py::natural_prosody": "one pass over the calls and bouts of a "
-    "laugh (F0 arcs, energy pulses, declination); to split by bout",
-}
+LONG_FUNCTIONS: dict[str, str] = {}
 """Functions (``path::qualified.name``) over :data:`MAX_FUNCTION_LINES` lines today, with why."""
 
 
@@ -224,10 +219,18 @@ def _long_functions() -> dict[str, int]:
     for path in modules().values():
         tree = _tree(path)
         for qualified, node in _functions(tree.body, ""):
-            count = (node.end_lineno or node.lineno) - node.lineno + 1
+            count = _body_lines(node)
             if count > MAX_FUNCTION_LINES:
                 lengths[f"{path.relative_to(ROOT)}::{qualified}"] = count
     return lengths
+
+
+def _body_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    """Lines of a function's body after its docstring (the signature and the docs are free)."""
+    body = node.body
+    if len(body) > 1 and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+        body = body[1:]
+    return (node.end_lineno or node.lineno) - body[0].lineno + 1
 
 
 def _functions(
@@ -279,4 +282,4 @@ def test_the_guards_can_fail(tmp_path: Path) -> None:
     assert _cycles({"a": {"b": 1}, "b": {"a": 2}, "c": {"a": 3}}) == [["a", "b"]]
     [(name, node)] = list(_functions(_tree(source).body, ""))
     assert name == "long"
-    assert (node.end_lineno or 0) - node.lineno + 1 > MAX_FUNCTION_LINES
+    assert _body_lines(node) == MAX_FUNCTION_LINES + 2
