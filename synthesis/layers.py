@@ -158,7 +158,17 @@ def duchenne_face(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     return np.column_stack(columns)
 
 
-_LIPS = {name: LIP_JAW_CHANNELS.index(name) for name in LIP_JAW_CHANNELS}
+_PICKED = np.array([LIP_JAW_CHANNELS.index(name) for name in MOUTH_CHANNELS[:9]] + [
+    # the lower lip's sides (raise_b_lip_lm, _rm, then their _o pair) take back a share of
+    # the drop of their contour's middle
+    LIP_JAW_CHANNELS.index(name) for name in ("raise_b_midlip",) * 2 + ("raise_b_midlip_o",) * 2
+], dtype=np.intp)  # fmt: skip
+"""The lip value each column of :func:`duchenne_mouth` depends on."""
+_JAW = int(_PICKED[0])
+_ZERO, _FOUR = [0.0], [0.0] * 4
+_THRESHOLD = np.array([JAW_FLOOR, *_FOUR, *[CORNER_STRETCH] * 4, *_FOUR])
+_SHARE_ON = np.array([*_ZERO, *[1.0] * 4, *_FOUR, *[LOWER_LIP_CURVE] * 4])
+_HELD = np.array([1.0, *_FOUR, *[1.0] * 4, *_FOUR])
 
 
 def duchenne_mouth(lips: np.ndarray, on: np.ndarray, intensity: float) -> np.ndarray:
@@ -178,29 +188,30 @@ def duchenne_mouth(lips: np.ndarray, on: np.ndarray, intensity: float) -> np.nda
         Added to the lips: the jaw kept open to :data:`JAW_FLOOR`, corners pulled up as far
         as the jaw opens (and never pulled down by the lips' own motion) and back to at least
         :data:`CORNER_STRETCH`, the lower lip's sides raised towards a smile's curve.
+
+    Notes
+    -----
+    Each column is ``max(threshold · a − lip, 0)`` (a = activation × intensity) scaled by the
+    activation or held, the corners adding :data:`CORNER_JAW_LIFT` times the jaw's opening:
+    a dozen array operations per block, since the live stream calls it for every frame.
     """
-    a = on * intensity
-    jaw = lips[:, _LIPS["open_jaw"]]
-    floor = np.maximum(JAW_FLOOR * a - jaw, 0.0)
-    opening = np.maximum(jaw + floor, 0.0)
-    columns = [floor]
-    for name in (
-        "raise_l_cornerlip",
-        "raise_r_cornerlip",
-        "raise_l_cornerlip_o",
-        "raise_r_cornerlip_o",
-    ):
-        dropped = np.maximum(-lips[:, _LIPS[name]], 0.0)
-        columns.append(on * (dropped + CORNER_JAW_LIFT * opening))
-    for name in (
-        "stretch_l_cornerlip", "stretch_r_cornerlip", "stretch_l_cornerlip_o",
-        "stretch_r_cornerlip_o",
-    ):  # fmt: skip
-        columns.append(np.maximum(CORNER_STRETCH * a - lips[:, _LIPS[name]], 0.0))
-    # raise_b_lip_lm, _rm follow the inner contour's middle, their _o pair the outer's
-    for middle in ("raise_b_midlip", "raise_b_midlip", "raise_b_midlip_o", "raise_b_midlip_o"):
-        columns.append(on * LOWER_LIP_CURVE * np.maximum(-lips[:, _LIPS[middle]], 0.0))
-    return np.column_stack(columns)
+    a = on[:, None] * intensity
+    out = np.maximum(_THRESHOLD * a - lips[:, _PICKED], 0.0)
+    out *= on[:, None] * _SHARE_ON + _HELD
+    opening = np.maximum(lips[:, _JAW] + out[:, 0], 0.0)
+    out[:, 1:5] += (CORNER_JAW_LIFT * on * opening)[:, None]
+    return out
+
+
+Columns = np.ndarray | slice
+"""Columns of a layer or of the output: a slice where they run in order (a view, cheaper to
+index a live frame with), else an index array."""
+
+
+def _columns(indices: np.ndarray) -> Columns:
+    if indices.size and np.array_equal(indices, np.arange(indices[0], indices[0] + indices.size)):
+        return slice(int(indices[0]), int(indices[0]) + indices.size)
+    return indices
 
 
 @dataclass(frozen=True, slots=True)
@@ -213,7 +224,7 @@ class ChannelLayout:
     """
 
     names: tuple[str, ...]
-    added: tuple[tuple[np.ndarray, np.ndarray], ...]
+    added: tuple[tuple[Columns, Columns], ...]
     """Per layer, (its columns, their output columns) that add up."""
     maxed: tuple[tuple[np.ndarray, np.ndarray], ...]
     """Per layer, (its columns, their output columns) that take the maximum."""
@@ -231,7 +242,7 @@ class ChannelLayout:
             closing = np.array([n.startswith("close_") for n in names], dtype=bool)
             source = np.arange(len(names))
             target = np.array([order[n] for n in names], dtype=np.intp)
-            added.append((source[~closing], target[~closing]))
+            added.append((_columns(source[~closing]), _columns(target[~closing])))
             maxed.append((source[closing], target[closing]))
         closures = np.array([i for n, i in order.items() if n.startswith("close_")], dtype=np.intp)
         return cls(tuple(order), tuple(added), tuple(maxed), closures)

@@ -98,7 +98,6 @@ def test_the_skin_beside_the_corners_never_folds(
         assert folded_triangles(model, laugh.track.pose(int(frame))) == 0
 
 
-@pytest.mark.slow
 def test_the_eyes_narrow_to_the_goal_at_intensity_1(model: AgentModel) -> None:
     laugh = measured_laugh(model, "reaction-long", intensity=1.0)
     apexes = call_apexes(laugh.measures)
