@@ -55,9 +55,9 @@ class Articulation:
     formants: tuple[tuple[float, float], ...]
     antiformant: tuple[float, float] | None = None
     voiced: bool = True
-    noise: float = 0.12
+    noise: float = 0.25
     burst: Burst = "none"
-    closing: float = 0.14
+    closing: float = 0.08
     jitter: float = 0.018
     shimmer: float = 0.15
     highpass: float = 0.0
@@ -87,23 +87,23 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
     "a": Articulation(_laughing(((850.0, 110.0), (1300.0, 120.0), (2800.0, 170.0), *_UPPER))),
     "e": Articulation(_laughing(((560.0, 90.0), (1850.0, 130.0), (2700.0, 170.0), *_UPPER))),
     "ic": Articulation(
-        _laughing(((340.0, 80.0), (2350.0, 140.0), (3000.0, 200.0), *_UPPER)), noise=0.1
+        _laughing(((340.0, 80.0), (2350.0, 140.0), (3000.0, 200.0), *_UPPER)), noise=0.2
     ),
     "o": Articulation(_laughing(((560.0, 100.0), (920.0, 110.0), (2650.0, 170.0), *_UPPER))),
     "vowel": Articulation((*SCHWA, *_UPPER)),
-    # A cackle is pressed and bright: a sharper glottal closure, less breath.
+    # A cackle is pressed and bright: the sharpest glottal closure, less breath.
     "cackle": Articulation(
         _laughing(((780.0, 100.0), (1750.0, 120.0), (2900.0, 160.0), *_UPPER)),
-        noise=0.06,
-        closing=0.12,
+        noise=0.1,
+        closing=0.06,
     ),
     # A grunt is low, lax and rough: wide bandwidths, a smooth closure, strong perturbation.
     "grunt": Articulation(
         ((480.0, 160.0), (1250.0, 200.0), (2500.0, 300.0), *_UPPER),
-        noise=0.2,
+        noise=0.3,
         closing=0.35,
-        jitter=0.02,
-        shimmer=0.15,
+        jitter=0.03,
+        shimmer=0.2,
     ),
     # A nasal murmur: low F1, the oral cavity closed off by a zero near 1 kHz, damped highs.
     "nasal": Articulation(
