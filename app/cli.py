@@ -32,6 +32,7 @@ COMMAND_MODULES = (
     "simulate",
     "export",
     "analyze",
+    "transcribe",
     "power",
     "demo",
     "bench",

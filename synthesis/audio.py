@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from scipy.io import wavfile
@@ -37,10 +39,40 @@ def read_audio(path: str | Path) -> tuple[np.ndarray, float]:
     return samples, float(sound.sampling_frequency)
 
 
-def write_wav(path: str | Path, samples: np.ndarray, sample_rate: int) -> None:
-    """Write mono float samples in [-1, 1] as 16-bit PCM WAV (clipping anything beyond)."""
+def write_wav(
+    path: str | Path,
+    samples: np.ndarray,
+    sample_rate: int,
+    *,
+    sample_format: Literal["int16", "float32"] = "int16",
+) -> None:
+    """Write mono float samples in [-1, 1] as 16-bit PCM WAV (clipping anything beyond).
+
+    ``sample_format="float32"`` writes 32-bit float samples instead, unchanged: a recording
+    read from a 16-bit file passes through exactly.
+    """
     samples = np.asarray(samples, dtype=np.float64)
     if samples.ndim != 1:
         raise SynthesisError(f"write_wav expects mono samples, got shape {samples.shape}")
+    if sample_format == "float32":
+        wavfile.write(str(path), int(sample_rate), samples.astype(np.float32))
+        return
     pcm = np.round(np.clip(samples, -1.0, 1.0) * 32767.0).astype(np.int16)
     wavfile.write(str(path), int(sample_rate), pcm)
+
+
+def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+    """Mono float samples from ``rate`` to ``target`` Hz [shape=(n',)] (polyphase filter).
+
+    The one resampler of laughlab: sounds for the speakers, recordings for analysis.
+    Returns float32 samples clipped to [-1, 1]; the samples themselves when the rates agree.
+    """
+    from scipy.signal import resample_poly
+
+    if rate == target:
+        return np.asarray(samples, dtype=np.float32)
+    ratio = Fraction(target, rate).limit_denominator(1000)
+    resampled = resample_poly(
+        np.asarray(samples, dtype=np.float64), ratio.numerator, ratio.denominator
+    )
+    return np.clip(resampled, -1.0, 1.0).astype(np.float32)

@@ -10,7 +10,9 @@ Layout
     A JSON object (what was trained on, how many episodes): informative only.
 ``<section>/<name>``
     The arrays of one part: ``lipjaw/...`` (:meth:`LipJawModel.to_arrays`), ``headbrow/...``
-    (:meth:`SegmentLibrary.to_arrays`), ``body/...`` (the torso/shoulder PD gains).
+    (:meth:`SegmentLibrary.to_arrays`), ``body/...`` (the torso/shoulder PD gains),
+    ``transcriber/...`` (:meth:`Transcriber.to_arrays`; optional: model files written before
+    laughlab transcribed recordings load without it).
 
 Only numbers and fixed-width strings are stored, and files are read with
 ``allow_pickle=False``: loading a model can never run code. Corrupt, truncated or foreign files
@@ -38,11 +40,13 @@ from synthesis.errors import SynthesisError
 from synthesis.headbrow.library import SegmentLibrary
 from synthesis.lipjaw.model import LipJawModel
 from synthesis.resources import ASSETS
+from synthesis.transcription.model import Transcriber
 
 BUNDLE_FORMAT = "laughlab-model"
 BUNDLE_VERSION = 1
 DEFAULT_MODEL = ASSETS / "models" / "default.npz"
 SECTIONS = ("lipjaw", "headbrow", "body")
+"""Sections every model file has; ``transcriber`` is optional."""
 
 Sections = dict[str, dict[str, np.ndarray]]
 T = TypeVar("T")
@@ -160,7 +164,8 @@ def load_bundle(path: str | Path) -> tuple[Sections, dict[str, Any]]:
 
 @dataclass(frozen=True, slots=True)
 class LaughModel:
-    """Everything the realizer needs: lip/jaw CGMs, head/brow segment library, body PD gains.
+    """Everything the realizer needs: lip/jaw CGMs, head/brow segment library, body PD gains;
+    and the transcriber that reads laugh recordings.
 
     Attributes
     ----------
@@ -170,12 +175,15 @@ class LaughModel:
         The torso/shoulder PD gains of :mod:`synthesis.body`.
     meta : dict
         What the model was trained on (informative).
+    transcriber : Transcriber or None
+        None for a model file from before transcription (:meth:`require_transcriber`).
     """
 
     lipjaw: LipJawModel
     headbrow: SegmentLibrary
     body: PDGains
     meta: Mapping[str, Any] = field(default_factory=dict)
+    transcriber: Transcriber | None = None
 
     def __post_init__(self) -> None:
         parts = (
@@ -186,6 +194,19 @@ class LaughModel:
         for name, value, kind in parts:
             if not isinstance(value, kind):
                 raise SynthesisError(f"LaughModel.{name} must be a {kind.__name__}, got {value!r}")
+        if self.transcriber is not None and not isinstance(self.transcriber, Transcriber):
+            raise SynthesisError(
+                f"LaughModel.transcriber must be a Transcriber, got {self.transcriber!r}"
+            )
+
+    def require_transcriber(self) -> Transcriber:
+        """The transcriber; :class:`SynthesisError` for a model trained without one."""
+        if self.transcriber is None:
+            raise SynthesisError(
+                "the model has no transcriber (trained before laughlab transcribed recordings; "
+                "retrain it with 'laughlab train')"
+            )
+        return self.transcriber
 
 
 def _corpus_meta(corpus: Corpus, episodes: int) -> dict[str, Any]:
@@ -217,15 +238,23 @@ def train_model(
     from synthesis.headbrow import build_library
     from synthesis.lipjaw import fit_cgm
     from synthesis.lipjaw.model import accumulate
+    from synthesis.transcription import TranscriberStatistics
+    from synthesis.transcription.training import AUGMENTED_COPIES, episode_features
 
     corpus = open_corpus(corpus_dir)
     template = LipJawModel()
     stats = template.new_statistics()
+    heard = TranscriberStatistics.empty()
+    recordings = []
     total = len(corpus.entries)
 
     def stream() -> Any:
         for done, episode in enumerate(corpus.episodes(), start=1):
             accumulate(stats, episode, context=template.context)
+            labelled = episode_features(episode, copies=AUGMENTED_COPIES)
+            for features, segments in labelled:
+                heard.add(features, segments)
+            recordings.append(labelled[0])
             yield episode
             if progress is not None:
                 progress(done, total)
@@ -238,7 +267,9 @@ def train_model(
         context=template.context,
         boundary_seconds=template.boundary_seconds,
     )
-    return LaughModel(lipjaw, library, DEFAULT_GAINS, _corpus_meta(corpus, total))
+    transcriber = Transcriber().fit(heard).calibrate(recordings)
+    meta = _corpus_meta(corpus, total)
+    return LaughModel(lipjaw, library, DEFAULT_GAINS, meta, transcriber=transcriber)
 
 
 def save_model(model: LaughModel, path: str | Path) -> Path:
@@ -248,6 +279,8 @@ def save_model(model: LaughModel, path: str | Path) -> Path:
         "headbrow": model.headbrow.to_arrays(),
         "body": model.body.to_arrays(),
     }
+    if model.transcriber is not None:
+        sections["transcriber"] = model.transcriber.to_arrays()
     return save_bundle(path, sections, model.meta)
 
 
@@ -269,6 +302,11 @@ def load_model(path: str | Path) -> LaughModel:
         _section(path, "headbrow", SegmentLibrary.from_arrays, sections),
         _section(path, "body", PDGains.from_arrays, sections),
         meta=meta,
+        transcriber=(
+            _section(path, "transcriber", Transcriber.from_arrays, sections)
+            if "transcriber" in sections
+            else None
+        ),
     )
 
 

@@ -5,6 +5,11 @@ Every part of laughlab that shows or plays a laugh — ``laughlab synth``, ``lau
 prosody once (:func:`synthesis.voice.with_prosody`, the natural contour of ``seed`` for a
 request without one), then realizes the motion and voices the sound from that same request,
 so the lips always follow the sound.
+
+A laugh **recording** (:class:`~synthesis.transcription.LaughRecording`) is performed the
+same way, except that its sound is the recording itself, sample for sample (resampled only when
+``sample_rate`` differs from the file's), and the motion follows the request transcribed from
+it, which carries the recording's own Praat prosody.
 """
 
 from __future__ import annotations
@@ -13,11 +18,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from synthesis.audio import resample
 from synthesis.bundle import LaughModel
 from synthesis.errors import SynthesisError
 from synthesis.lipjaw.model import Smoother
 from synthesis.model import Animation, LaughRequest
 from synthesis.realize import RealizeReport, SelectionMethod, realize_with_report
+from synthesis.transcription.recording import LaughRecording
 from synthesis.voice.contour import with_prosody
 from synthesis.voice.render import synthesize_laugh
 from synthesis.voice.voices import DEFAULT_VOICE, Room, VoiceName
@@ -61,7 +68,7 @@ class Performance:
 
 
 def perform(
-    request: LaughRequest,
+    request: LaughRequest | LaughRecording,
     model: LaughModel | None,
     *,
     fps: float = 25.0,
@@ -77,7 +84,8 @@ def perform(
 
     Parameters
     ----------
-    request : LaughRequest
+    request : LaughRequest or LaughRecording
+        A recording is heard as it is (``voice`` and ``room`` do not apply).
     model : LaughModel or None
         The trained models that make the motion; None for the sound only.
     fps : float
@@ -95,14 +103,18 @@ def perform(
     room : {"small", "none"}
         The sound as heard in a small room, or dry (for a room that adds its own).
     """
-    voiced = with_prosody(request, seed=seed, voice=voice)
+    recording = request if isinstance(request, LaughRecording) else None
+    laugh = request.request if isinstance(request, LaughRecording) else request
+    voiced = with_prosody(laugh, seed=seed, voice=voice)
     animation, report = None, None
     if model is not None:
         animation, report = realize_with_report(
             voiced, model, fps=fps, selection=selection, smoother=smoother, seed=seed, idle=idle
         )
     sound = None
-    if sample_rate is not None:
+    if sample_rate is not None and recording is not None:
+        sound = resample(recording.samples, recording.sample_rate, sample_rate)
+    elif sample_rate is not None:
         sound = synthesize_laugh(voiced, sample_rate=sample_rate, seed=seed, voice=voice, room=room)
         sound = sound.astype(np.float32)
     return Performance(voiced, animation, sound, sample_rate or 0, report)

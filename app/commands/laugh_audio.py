@@ -51,7 +51,13 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"{args.out}: --out must end in .wav (got {args.out.suffix!r})")
     if not 8000 <= args.sample_rate <= 192000:
         raise CommandError(f"--sample-rate={args.sample_rate} must be in 8000..192000")
-    request = read_request(args.input, wav=args.wav, intensity=args.intensity)
+    from app.render.inputs import transcriber_for
+
+    # A recording is voiced anew from its transcription (its own sound: `render`, `play`).
+    transcriber = transcriber_for(args.input, None)
+    request = read_request(
+        args.input, wav=args.wav, intensity=args.intensity, transcriber=transcriber
+    )
     from synthesis.perform import perform  # after reading: bad input fails fast
 
     performance = perform(

@@ -9,10 +9,9 @@ from typing import TYPE_CHECKING
 from app.errors import CommandError
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from app.agent.pose import PoseTrack
     from app.render.camera import Camera
+    from app.render.inputs import Playable
     from app.render.offscreen import OffscreenRenderer
 
 SHEET_FRAMES = 8
@@ -92,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
         _write_sheet(args.out, renderer, track, camera)
     else:
         try:
-            _write_video(args.out, renderer, track, camera, performance.sound)
+            _write_video(args.out, renderer, track, camera, performance)
         except OSError as error:  # ffmpeg failed: its reason, not its command line
             reason = str(error).split("FFMPEG COMMAND:")[0].strip() or "see its message above"
             raise CommandError(f"{args.out}: ffmpeg could not write the video ({reason})") from None
@@ -127,7 +126,7 @@ def _write_video(
     renderer: OffscreenRenderer,
     track: PoseTrack,
     camera: Camera,
-    audio: np.ndarray | None,
+    performance: Playable,
 ) -> None:
     from tqdm import tqdm
 
@@ -137,4 +136,12 @@ def _write_video(
         renderer.render(track.pose(i), camera)
         for i in tqdm(range(track.n_frames), desc="render", unit="frame", leave=False)
     )
-    write_mp4(path, frames, size=renderer.size, fps=track.fps, audio=audio)
+    write_mp4(
+        path,
+        frames,
+        size=renderer.size,
+        fps=track.fps,
+        audio=performance.sound,
+        sample_rate=performance.sample_rate,
+        lossless_audio=performance.recorded,
+    )

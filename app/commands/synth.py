@@ -26,7 +26,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         ),
     )
     parser.add_argument(
-        "input", type=Path, help="laugh request (.TextGrid, .lab, .json, folder) or animation"
+        "input",
+        type=Path,
+        help="laugh request (.TextGrid, .lab, .json, folder), recording (.wav, .flac) or animation",
     )
     parser.add_argument("--out", type=Path, required=True, help="output animation file")
     parser.add_argument("--wav", type=Path, help="recording whose prosody (Praat) drives the lips")
@@ -64,7 +66,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.render.inputs import is_animation_file
+    from app.render.inputs import is_animation_file, transcriber_for
     from synthesis.bundle import load_model_or_default
     from synthesis.formats import EXPORT_SUFFIXES, read_animation, write_animation
     from synthesis.io import read_request
@@ -82,7 +84,10 @@ def run(args: argparse.Namespace) -> int:
         write_animation(animation, args.out)
         print(f"wrote {args.out} ({_written(animation, args.out)})")
         return 0
-    request = read_request(args.input, wav=args.wav, intensity=args.intensity)
+    transcriber = transcriber_for(args.input, args.model)
+    request = read_request(
+        args.input, wav=args.wav, intensity=args.intensity, transcriber=transcriber
+    )
     performance = perform(
         request,
         load_model_or_default(args.model),

@@ -17,11 +17,12 @@ BACKED_OFF_SHARE = 0.5
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "train",
-        help="fit the lip/jaw, head/brow and body models on a corpus",
+        help="fit the lip/jaw, head/brow and body models and the transcriber on a corpus",
         description=(
             "Fits the lip/jaw contextual Gaussian models, builds the head/eyebrow segment "
-            "library and stores them with the body PD gains in one model file (.npz, no "
-            "pickles), for 'laughlab synth --model'."
+            "library, fits the transcriber of laugh recordings (a hidden semi-Markov model) "
+            "and stores them with the body PD gains in one model file (.npz, no pickles), for "
+            "'laughlab synth --model'."
         ),
     )
     parser.add_argument("--corpus", type=Path, required=True, help="corpus folder")
@@ -73,4 +74,10 @@ def summary(model: Any, out: Path, elapsed: float) -> str:
         f"backed off to the pooled model: {', '.join(backed_off) or 'none'}",
         f"head/brow segments: {model.headbrow.n_segments}",
     ]
+    if model.transcriber is not None:
+        shift = model.transcriber.boundary_shift_ * 10
+        lines.append(
+            f"transcriber: {int(model.transcriber.counts_.sum())} frames (with changed copies); "
+            f"silences start {shift[0]:.0f} ms and end {shift[1]:.0f} ms earlier than decoded"
+        )
     return "\n".join(lines)

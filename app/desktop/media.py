@@ -8,15 +8,13 @@ Preparing takes a few seconds at the setup screen; the render loop then only ind
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 from pathlib import Path
-
-import numpy as np
 
 from app.desktop.performer import Cue
 from experiment.config import Riddle, StudyConfig
 from experiment.plan import Plan
 from experiment.speech import Speech, SpeechCache, load_recording
+from synthesis.audio import resample
 from synthesis.bundle import LaughModel
 from synthesis.expressions import SmileKind, smile
 from synthesis.speech import speech_motion
@@ -43,19 +41,6 @@ class Media:
     speech: dict[tuple[str, str], Cue]
     laughs: dict[Path, Cue]
     amused_smile: Cue
-
-
-def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
-    """Mono float samples from ``rate`` to ``target`` Hz [shape=(n',)] (polyphase filter)."""
-    from scipy.signal import resample_poly
-
-    if rate == target:
-        return np.asarray(samples, dtype=np.float32)
-    ratio = Fraction(target, rate).limit_denominator(1000)
-    resampled = resample_poly(
-        np.asarray(samples, dtype=np.float64), ratio.numerator, ratio.denominator
-    )
-    return np.clip(resampled, -1.0, 1.0).astype(np.float32)
 
 
 def spoken(speech: Speech, *, polite: bool, sample_rate: int, fps: float = FPS) -> Cue:

@@ -19,9 +19,14 @@ def write_mp4(
     fps: float,
     audio: np.ndarray | None = None,
     sample_rate: int = 44100,
+    lossless_audio: bool = False,
 ) -> None:
     """Encode RGB frames [shape=(H, W, 3)] to ``path``; ``audio`` (mono, t = 0 at frame 0) is
-    muxed as AAC and cut to the video's length."""
+    muxed as AAC and cut to the video's length.
+
+    ``lossless_audio`` muxes ALAC instead (Apple Lossless, in MP4 since 2011), whole: the samples
+    come back exactly (a recording played by the agent is the recording, sample for sample).
+    """
     import imageio_ffmpeg
 
     from synthesis.audio import write_wav
@@ -32,7 +37,19 @@ def write_mp4(
         audio_path = None
         if audio is not None:
             audio_path = str(Path(folder) / "laugh.wav")
-            write_wav(Path(audio_path), np.asarray(audio, dtype=float), sample_rate)
+            write_wav(
+                Path(audio_path),
+                np.asarray(audio, dtype=float),
+                sample_rate,
+                sample_format="float32" if lossless_audio else "int16",
+            )
+        options = ["-crf", "18", "-preset", "veryfast"]
+        if lossless_audio and audio_path:
+            # ALAC's 24-bit samples hold a 16- or 24-bit recording exactly; -shortest would cut
+            # it at a 4096-sample packet, so the whole recording is kept.
+            options += ["-sample_fmt", "s32p"]
+        else:
+            options += ["-shortest"]
         writer = imageio_ffmpeg.write_frames(
             str(path),
             size,
@@ -43,8 +60,8 @@ def write_mp4(
             bitrate=None,
             macro_block_size=2,
             audio_path=audio_path,
-            audio_codec="aac" if audio_path else None,
-            output_params=["-crf", "18", "-preset", "veryfast", "-shortest"],
+            audio_codec=("alac" if lossless_audio else "aac") if audio_path else None,
+            output_params=options,
             ffmpeg_log_level="error",
         )
         writer.send(None)

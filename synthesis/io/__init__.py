@@ -4,7 +4,10 @@ Public API
 ----------
 read_request
     A laugh request from a ``.TextGrid``, an HTK ``.lab``, a ``.json`` file or a Greta folder,
-    with prosody from a recording (``wav=``) or from the file itself.
+    with prosody from a recording (``wav=``) or from the file itself; or from a laugh
+    recording (``.wav``, ``.flac``), transcribed unless a TextGrid with its stem lies beside it.
+read_recording, RECORDING_SUFFIXES
+    A laugh recording with its samples and its request (:class:`LaughRecording`).
 write_request
     The same formats out, chosen by the path's suffix (a path without one is a Greta folder).
 
@@ -22,9 +25,11 @@ from typing import Literal
 from synthesis.errors import SynthesisError, SynthesisWarning
 from synthesis.io import greta, htk, json_request, textgrid
 from synthesis.io._common import RequestParts, located
+from synthesis.io.recording import RECORDING_SUFFIXES, read_recording
 from synthesis.model import MAX_REQUEST_SECONDS, LaughRequest, Prosody, fit_prosody
+from synthesis.transcription.model import Transcriber
 
-__all__ = ["read_request", "write_request"]
+__all__ = ["RECORDING_SUFFIXES", "read_recording", "read_request", "write_request"]
 
 PROSODY_TOLERANCE = 0.5
 """Seconds of prosody that may be missing or left over: padded or trimmed with a warning."""
@@ -34,11 +39,15 @@ _READERS: dict[str, Callable[[Path], RequestParts]] = {
     ".lab": htk.read,
     ".textgrid": textgrid.read,
 }
-_FORMATS = ".TextGrid, .lab, .json or a Greta folder"
+_FORMATS = ".TextGrid, .lab, .json, a Greta folder or a .wav/.flac recording"
 
 
 def read_request(
-    path: str | Path, *, wav: str | Path | None = None, intensity: float | None = None
+    path: str | Path,
+    *,
+    wav: str | Path | None = None,
+    intensity: float | None = None,
+    transcriber: Transcriber | None = None,
 ) -> LaughRequest:
     """Read a laugh request; the format follows the suffix (a folder is a Greta laugh folder).
 
@@ -50,6 +59,9 @@ def read_request(
         A recording (WAV, FLAC) whose prosody, measured by Praat, replaces the file's own.
     intensity : float, optional
         Overrides the file's intensity (default 0.8 when the file has none).
+    transcriber : Transcriber, optional
+        Transcribes a recording (``LaughModel.transcriber``); needed for a ``.wav``/``.flac``
+        without a TextGrid beside it.
 
     Returns
     -------
@@ -65,6 +77,10 @@ def read_request(
     path = Path(path)
     if intensity is not None and not 0.0 <= intensity <= 1.0:
         raise SynthesisError(f"intensity={intensity!r} must be in [0, 1]")
+    if path.suffix.lower() in RECORDING_SUFFIXES:
+        if wav is not None:
+            raise SynthesisError(f"{path}: a recording has its own prosody (wav={str(wav)!r})")
+        return read_recording(path, transcriber=transcriber, intensity=intensity).request
     reader = _reader_for(path)
     with located(path):
         parts = reader(path)

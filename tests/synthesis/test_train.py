@@ -57,7 +57,8 @@ def test_train_command_writes_a_model_and_a_summary(small_corpus: Path, tmp_path
     assert "vowel (0 frames)" in result.stdout  # backed off: no vowel in any corpus we simulate
     assert "silence" in result.stdout
     sections, meta = load_bundle(out)
-    assert set(sections) == {"lipjaw", "headbrow", "body"}
+    assert set(sections) == {"lipjaw", "headbrow", "body", "transcriber"}
+    assert "transcriber:" in result.stdout
     assert meta["episodes"] == 12
     assert str(tmp_path) not in out.read_bytes().decode("latin-1")  # no absolute paths inside
 
