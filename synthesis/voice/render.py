@@ -214,21 +214,22 @@ def _excitation(
     """The sources before the vocal tract: glottal pulses, noise, and where either is active."""
     n = plan.segment.size
     table = plan.articulations
-    per_segment = np.array(
+    recipes = np.array(
         [(a.voiced, a.noise, a.closing, a.jitter, a.shimmer) for a in table], dtype=np.float64
-    ).reshape(len(table), 5)[plan.segment]
-    voiced_class, noise_level, closing, jitter, shimmer = per_segment.T
+    ).reshape(len(table), 5)
+    voiced_class, noise_level = recipes[plan.segment, 0], recipes[plan.segment, 1]
     f0, frame_voiced = _pitch_samples(prosody, n, sample_rate)
     voicing = _smooth(voiced_class * frame_voiced, 0.003, sample_rate)
     # The glottis runs only where voicing is on (computing it elsewhere would be thrown away).
     on = np.flatnonzero(voicing > 1e-9)
+    closing, jitter, shimmer = recipes[plan.segment[on], 2:].T
     pulses, flow = glottal_source(
         f0[on],
         sample_rate=sample_rate,
         # Loud laughs are pressed (a sharper closure), soft ones lax.
-        closing=closing[on] * (1.6 - intensity),
-        jitter=jitter[on],
-        shimmer=shimmer[on],
+        closing=closing * (1.6 - intensity),
+        jitter=np.ascontiguousarray(jitter),
+        shimmer=np.ascontiguousarray(shimmer),
         rng=rng,
     )
     # Calls start on a breathy onset and get breathier as they run out of air; the noise
@@ -296,10 +297,12 @@ def _vocal_tract(
     periodically enough for a pitch tracker to call it voiced.
     """
     output = np.zeros_like(voiced)
-    names = np.array(plan.filters)[plan.segment] if plan.segment.size else np.array([])
+    # Integer codes, not strings: comparing a string per sample is slow at 44.1 kHz.
+    used = sorted(set(plan.filters))
+    codes = np.array([used.index(name) for name in plan.filters])[plan.segment]
     gap = round(RUN_GAP_SECONDS * sample_rate)
-    for name in sorted(set(plan.filters)):
-        weight = _smooth((names == name).astype(np.float64), GLIDE_SECONDS, sample_rate)
+    for code, name in enumerate(used):
+        weight = _smooth((codes == code).astype(np.float64), GLIDE_SECONDS, sample_rate)
         articulation = tracts.get(name, tracts["vowel"])
         if articulation.voiced:
             sos = articulation_sos(articulation, sample_rate)
