@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 SYSTEM_PACKAGES := libportaudio2 espeak-ng libespeak-ng1 xvfb pulseaudio pulseaudio-utils \
 	libasound2-plugins libegl-mesa0 libgl1-mesa-dri x11-apps imagemagick fonts-dejavu-core \
-	r-base-core r-cran-afex r-cran-emmeans
+	r-base-core r-cran-afex r-cran-emmeans r-cran-lme4 r-cran-lmertest r-cran-ordinal
 
 .PHONY: demo test lint typecheck pytest system venv clean
 

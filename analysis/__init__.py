@@ -20,13 +20,17 @@ to_json_dict(study)
     The ``laughlab analyze --json`` document.
 write_report(study, out, *, source)
     ``report.html``, ``table1.{md,tex,html,csv}``, ``anova.csv``, ``posthoc.csv`` and plots.
-rm_anova, factorial_anova, friedman, pairwise_posthoc, pairwise_wilcoxon
-    The single tests, long-format DataFrame in, fixed-column DataFrame out.
+rm_anova, factorial_anova, friedman, pairwise_posthoc, pairwise_wilcoxon, cohens_dz
+    The single tests and effect sizes, long-format DataFrame in, fixed-column DataFrame out.
+lmm, clmm, mixed_models
+    One item's linear mixed model (lme4 + lmerTest) and cumulative link mixed model
+    (ordinal::clmm) with participants and riddles as random effects, or both.
 within_subject_ci, plot_condition_means, plot_interactions
     Cousineau–Morey intervals and the figures.
 make_table1, to_markdown, to_latex, to_html, to_csv
     Table 1 and its renderings.
-StudyAnalysis, ItemAnalysis, ItemRatings, Exclusion, Table1
+StudyAnalysis, ItemAnalysis, ItemRatings, Exclusion, Table1, LmmFit, ClmmFit, MixedModels,
+Variances
     The result values.
 AnalysisError
     Raised for data or options the analysis cannot use.
@@ -47,7 +51,12 @@ if TYPE_CHECKING:
     from analysis.anova import factorial_anova, friedman, rm_anova
     from analysis.cases import Exclusion, ItemRatings
     from analysis.design import CONDITIONS, ITEMS, PAIRS, POSTHOC_METHODS, TABLE1_COLUMNS
+    from analysis.effects import cohens_dz
+    from analysis.linear_mixed import LmmFit, lmm
     from analysis.load import read_responses, validate_responses
+    from analysis.mixed import Variances
+    from analysis.mixed_fit import MixedModels, mixed_models
+    from analysis.ordinal_mixed import ClmmFit, clmm
     from analysis.plots import plot_condition_means, plot_interactions, within_subject_ci
     from analysis.posthoc import pairwise_posthoc, pairwise_wilcoxon
     from analysis.report import write_report
@@ -60,6 +69,11 @@ _HOMES = {
     "analysis.anova": ("factorial_anova", "friedman", "rm_anova"),
     "analysis.cases": ("Exclusion", "ItemRatings"),
     "analysis.design": ("CONDITIONS", "ITEMS", "PAIRS", "POSTHOC_METHODS", "TABLE1_COLUMNS"),
+    "analysis.effects": ("cohens_dz",),
+    "analysis.linear_mixed": ("LmmFit", "lmm"),
+    "analysis.mixed": ("Variances",),
+    "analysis.mixed_fit": ("MixedModels", "mixed_models"),
+    "analysis.ordinal_mixed": ("ClmmFit", "clmm"),
     "analysis.load": ("read_responses", "validate_responses"),
     "analysis.plots": ("plot_condition_means", "plot_interactions", "within_subject_ci"),
     "analysis.posthoc": ("pairwise_posthoc", "pairwise_wilcoxon"),
@@ -85,15 +99,23 @@ __all__ = [
     "POSTHOC_METHODS",
     "TABLE1_COLUMNS",
     "AnalysisError",
+    "ClmmFit",
     "Exclusion",
     "ItemAnalysis",
     "ItemRatings",
+    "LmmFit",
+    "MixedModels",
     "StudyAnalysis",
     "Table1",
+    "Variances",
     "analyze",
+    "clmm",
+    "cohens_dz",
     "factorial_anova",
     "friedman",
+    "lmm",
     "make_table1",
+    "mixed_models",
     "pairwise_posthoc",
     "pairwise_wilcoxon",
     "plot_condition_means",

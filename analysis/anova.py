@@ -24,6 +24,7 @@ ANOVA_COLUMNS = (
     "df2",
     "p",
     "np2",
+    "ges",
     "eps_gg",
     "p_gg",
     "mauchly_W",
@@ -31,7 +32,9 @@ ANOVA_COLUMNS = (
     "ms_error",
 )
 """Columns of :func:`rm_anova` and :func:`factorial_anova`: the effect, the complete
-participants, F with its degrees of freedom and p, partial η², the Greenhouse–Geisser ε and
+participants, F with its degrees of freedom and p, partial η², generalized η² (afex's ``ges``:
+the effect's sum of squares over itself plus every error term's, the participants' included;
+Olejnik & Algina 2003, Bakeman 2005), the Greenhouse–Geisser ε and
 corrected p, Mauchly's W and p (NaN for one-degree-of-freedom effects, which are always
 spherical), and the effect's error mean square."""
 
@@ -150,6 +153,7 @@ def rm_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
     with np.errstate(divide="ignore", invalid="ignore"):
         f_value = (ss_condition / df1) / ms_error
         np2 = ss_condition / (ss_condition + ss_error)
+        ges = ss_condition / (ss_condition + ss_subject + ss_error)
     eps = greenhouse_geisser(ratings)
     w, w_p = mauchly(ratings)
     row = {
@@ -160,6 +164,7 @@ def rm_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
         "df2": float(df2),
         "p": float(stats.f.sf(f_value, df1, df2)),
         "np2": float(np2),
+        "ges": float(ges),
         "eps_gg": eps,
         "p_gg": float(stats.f.sf(f_value, eps * df1, eps * df2)),
         "mauchly_W": w,
@@ -178,13 +183,24 @@ def factorial_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
     sphericity holds trivially (ε = 1) and partial η² = F / (F + n − 1).
     """
     ratings = _check_matrix(ratings)
-    n = ratings.shape[0]
+    n, k = ratings.shape
+    ss_subject = k * np.sum((ratings.mean(axis=1) - ratings.mean()) ** 2)
+    # each effect's sum of squares and its error's, from its contrast scores
+    sums = {
+        source: (
+            n * (ratings @ w).mean() ** 2 / np.sum(w**2),
+            (n - 1) * (ratings @ w).var(ddof=1) / np.sum(w**2),
+        )
+        for source, w in FACTORIAL_CONTRASTS.items()
+    }
+    ss_errors = sum(error for _, error in sums.values())
     rows = []
     for source, weights in FACTORIAL_CONTRASTS.items():
         scores = ratings @ weights
         variance = scores.var(ddof=1)
         with np.errstate(divide="ignore", invalid="ignore"):
             f_value = n * scores.mean() ** 2 / variance
+            ges = sums[source][0] / (sums[source][0] + ss_subject + ss_errors)
         p = float(stats.f.sf(f_value, 1, n - 1))
         rows.append(
             {
@@ -195,6 +211,7 @@ def factorial_anova_wide(ratings: np.ndarray) -> pd.DataFrame:
                 "df2": float(n - 1),
                 "p": p,
                 "np2": float(f_value / (f_value + n - 1)),
+                "ges": float(ges),
                 "eps_gg": 1.0,
                 "p_gg": p,
                 "mauchly_W": float("nan"),

@@ -11,7 +11,10 @@ import pandas as pd
 from analysis.anova import factorial_anova_wide, friedman_wide, rm_anova_wide
 from analysis.cases import Exclusion, ItemRatings, item_ratings
 from analysis.design import CONDITIONS, ITEMS, POSTHOC_METHODS, TABLE1_COLUMNS, PosthocMethod
+from analysis.effects import paired_effects_wide
 from analysis.errors import AnalysisError
+from analysis.mixed import require_stimulus
+from analysis.mixed_fit import MixedModels, mixed_models
 from analysis.posthoc import pairwise_wilcoxon_wide, posthoc_wide
 from analysis.table import Table1, make_table1
 
@@ -36,6 +39,11 @@ class ItemAnalysis:
         Post-hoc method → its six pairs (``POSTHOC_COLUMNS``), for every method.
     wilcoxon : pd.DataFrame
         The pairwise Wilcoxon signed-rank tests, Holm-adjusted (``POSTHOC_COLUMNS``).
+    effects : pd.DataFrame
+        Cohen's d_z of the six pairs with 95% intervals (``EFFECT_COLUMNS``).
+    mixed : MixedModels or None
+        The linear and cumulative link mixed models (every answered row of the item), when
+        asked for.
     """
 
     ratings: ItemRatings
@@ -45,6 +53,8 @@ class ItemAnalysis:
     friedman: pd.DataFrame
     posthoc: dict[str, pd.DataFrame]
     wilcoxon: pd.DataFrame
+    effects: pd.DataFrame
+    mixed: MixedModels | None = None
 
     @property
     def item(self) -> str:
@@ -71,9 +81,15 @@ class StudyAnalysis:
         """Every participant left out of an item, item by item."""
         return tuple(e for analysis in self.items.values() for e in analysis.ratings.exclusions)
 
+    @property
+    def mixed(self) -> dict[str, MixedModels]:
+        """Item → its mixed models, for the items that have them (``analyze(mixed=True)``)."""
+        return {item: a.mixed for item, a in self.items.items() if a.mixed is not None}
 
-def analyze_item(ratings: ItemRatings) -> ItemAnalysis:
-    """Run every test on one item's complete cases."""
+
+def analyze_item(ratings: ItemRatings, *, mixed: MixedModels | None = None) -> ItemAnalysis:
+    """Run every test on one item's complete cases (the mixed models, fitted on all of the
+    item's answers, are passed in)."""
     matrix = ratings.ratings
     means = dict(zip(CONDITIONS, (float(m) for m in matrix.mean(axis=0)), strict=True))
     return ItemAnalysis(
@@ -84,6 +100,8 @@ def analyze_item(ratings: ItemRatings) -> ItemAnalysis:
         friedman=friedman_wide(matrix),
         posthoc={method: posthoc_wide(matrix, method) for method in POSTHOC_METHODS},
         wilcoxon=pairwise_wilcoxon_wide(matrix),
+        effects=paired_effects_wide(matrix),
+        mixed=mixed,
     )
 
 
@@ -92,6 +110,7 @@ def analyze(
     *,
     posthoc: PosthocMethod = "tukey-mv",
     columns: Sequence[str] | None = None,
+    mixed: bool = False,
 ) -> StudyAnalysis:
     """Analyse validated responses: every item, every post-hoc method, and Table 1.
 
@@ -104,6 +123,9 @@ def analyze(
         The post-hoc method whose adjusted p-values make Table 1's stars.
     columns : sequence of str, optional
         Table 1's items, in order; by default the paper's columns that the data has.
+    mixed : bool
+        Also fit each item's linear and cumulative link mixed models (participants and riddles
+        as random effects); the responses need a ``riddle`` column.
 
     Returns
     -------
@@ -114,14 +136,24 @@ def analyze(
         raise AnalysisError(
             f"posthoc method {posthoc!r} is not one of {', '.join(POSTHOC_METHODS)}"
         )
+    if mixed:
+        require_stimulus(responses)
     per_item = item_ratings(responses)
-    items = {item: analyze_item(per_item[item]) for item in ITEMS if item in per_item}
+    items = {
+        item: analyze_item(
+            per_item[item],
+            mixed=mixed_models(responses[responses["item"] == item]) if mixed else None,
+        )
+        for item in ITEMS
+        if item in per_item
+    }
     if columns is None:
         columns = [item for item in TABLE1_COLUMNS if item in items]
     table = make_table1(
         {item: result.posthoc[posthoc] for item, result in items.items()},
         columns=list(columns),
         method=posthoc,
+        effects={item: result.effects for item, result in items.items()},
     )
     participants = tuple(sorted(responses["participant"].unique()))
     return StudyAnalysis(posthoc, items, participants, table)
@@ -160,8 +192,49 @@ def to_json_dict(study: StudyAnalysis) -> dict[str, object]:
         {"pair": pair, "cells": dict(zip(table.columns, cells, strict=True))}
         for pair, cells in zip(table.pairs, table.cells, strict=True)
     ]
-    return {
+    document: dict[str, object] = {
         "posthoc_method": study.posthoc_method,
         "items": items,
         "table1": {"columns": list(table.columns), "rows": rows},
+    }
+    if study.mixed:
+        document["mixed"] = {item: mixed_json(models) for item, models in study.mixed.items()}
+    return document
+
+
+def _terms(frame: pd.DataFrame, keys: Sequence[str]) -> dict[str, dict[str, float | None]]:
+    return {
+        str(row["term"]): {key: _number(row[key]) for key in keys} for _, row in frame.iterrows()
+    }
+
+
+def mixed_json(models: MixedModels) -> dict[str, object]:
+    """One item's ``"mixed"`` entry of the ``--json`` document (DESIGN.md), singular flags added."""
+    lmm, clmm = models.lmm, models.clmm
+    return {
+        "lmm": {
+            "fixed": _terms(lmm.fixed, ("estimate", "se", "df", "t", "p")),
+            "variances": {
+                "participant": _number(lmm.variances.participant),
+                "riddle": _number(lmm.variances.riddle),
+                "residual": _number(
+                    float("nan") if lmm.variances.residual is None else lmm.variances.residual
+                ),
+            },
+            "reml_loglik": _number(lmm.reml_loglik),
+            "singular": lmm.singular,
+        },
+        "clmm": {
+            "thresholds": {
+                str(row["threshold"]): _number(row["estimate"])
+                for _, row in clmm.thresholds.iterrows()
+            },
+            "fixed": _terms(clmm.fixed, ("estimate", "se", "z", "p")),
+            "variances": {
+                "participant": _number(clmm.variances.participant),
+                "riddle": _number(clmm.variances.riddle),
+            },
+            "loglik": _number(clmm.loglik),
+            "singular": clmm.singular,
+        },
     }

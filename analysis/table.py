@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import html
 import io
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -35,18 +36,25 @@ class Table1:
         ``cells[row][column]``: ``"SL**"`` or ``"n.s."``.
     method : str
         The post-hoc method whose adjusted p-values made the stars.
+    notes : tuple of tuple of str
+        ``notes[row][column]``: the cell's effect size (``"d_z = 0.62 [0.18, 1.05]"``), shown
+        on hover in the HTML table; empty when no effect sizes were given.
     """
 
     columns: tuple[str, ...]
     pairs: tuple[str, ...]
     cells: tuple[tuple[str, ...], ...]
     method: str
+    notes: tuple[tuple[str, ...], ...] = ()
 
     def __post_init__(self) -> None:
-        if len(self.cells) != len(self.pairs) or any(
-            len(row) != len(self.columns) for row in self.cells
-        ):
-            raise AnalysisError("Table 1 cells must be one row per pair and one cell per column")
+        for name, grid in (("cells", self.cells), ("notes", self.notes)):
+            if name == "notes" and not grid:
+                continue
+            if len(grid) != len(self.pairs) or any(len(row) != len(self.columns) for row in grid):
+                raise AnalysisError(
+                    f"Table 1 {name} must be one row per pair and one cell per column"
+                )
 
     def cell(self, pair: str, item: str) -> str:
         """The cell of ``pair`` (``"LL-LS"``) and ``item``."""
@@ -59,7 +67,11 @@ def cell_text(row: pd.Series) -> str:
 
 
 def make_table1(
-    posthoc: Mapping[str, pd.DataFrame], *, columns: Sequence[str], method: str
+    posthoc: Mapping[str, pd.DataFrame],
+    *,
+    columns: Sequence[str],
+    method: str,
+    effects: Mapping[str, pd.DataFrame] | None = None,
 ) -> Table1:
     """Table 1 from each item's post-hoc table (:data:`analysis.posthoc.POSTHOC_COLUMNS`).
 
@@ -71,6 +83,8 @@ def make_table1(
         The items to show, in order; each must be in ``posthoc``.
     method : str
         The post-hoc method the tables come from, recorded with the table.
+    effects : mapping of str to pd.DataFrame, optional
+        Item → its pairs' Cohen's d_z (:data:`analysis.effects.EFFECT_COLUMNS`), for the notes.
     """
     if method not in POSTHOC_METHODS:
         raise AnalysisError(f"posthoc method {method!r} is not one of {', '.join(POSTHOC_METHODS)}")
@@ -85,11 +99,27 @@ def make_table1(
     pairs = tuple(f"{a}-{b}" for a, b in PAIRS)
     by_item = {item: _cells_by_pair(posthoc[item]) for item in columns}
     cells = tuple(tuple(by_item[item][pair] for item in columns) for pair in pairs)
-    return Table1(tuple(columns), pairs, cells, method)
+    notes: tuple[tuple[str, ...], ...] = ()
+    if effects is not None:
+        notes_by_item = {item: _notes_by_pair(effects[item]) for item in columns}
+        notes = tuple(tuple(notes_by_item[item][pair] for item in columns) for pair in pairs)
+    return Table1(tuple(columns), pairs, cells, method, notes)
 
 
 def _cells_by_pair(table: pd.DataFrame) -> dict[str, str]:
     return {f"{row['a']}-{row['b']}": cell_text(row) for _, row in table.iterrows()}
+
+
+def effect_text(row: pd.Series) -> str:
+    """One pair's d_z and 95% interval: ``"d_z = 0.62 [0.18, 1.05]"`` (``–`` if undefined)."""
+    values = [float(row[key]) for key in ("d_z", "ci_low", "ci_high")]
+    if any(math.isnan(value) for value in values):
+        return "d_z = –"
+    return "d_z = {:.2f} [{:.2f}, {:.2f}]".format(*values)
+
+
+def _notes_by_pair(table: pd.DataFrame) -> dict[str, str]:
+    return {f"{row['a']}-{row['b']}": effect_text(row) for _, row in table.iterrows()}
 
 
 def _labels(table: Table1) -> list[str]:
@@ -128,13 +158,17 @@ def to_latex(table: Table1) -> str:
 
 
 def to_html(table: Table1) -> str:
-    """Table 1 as an HTML ``<table>`` fragment (class ``table1``)."""
+    """Table 1 as an HTML ``<table>`` fragment (class ``table1``); each cell's effect size, when
+    the table has them, is its ``title`` (shown on hover)."""
     head = "".join(f"<th>{html.escape(label)}</th>" for label in ["Conditions", *_labels(table)])
     body = []
-    for pair, row in zip(table.pairs, table.cells, strict=True):
+    notes = table.notes or tuple(("",) * len(table.columns) for _ in table.pairs)
+    for pair, row, row_notes in zip(table.pairs, table.cells, notes, strict=True):
         cells = "".join(
-            f'<td class="{"ns" if text == NOT_SIGNIFICANT else "sig"}">{html.escape(text)}</td>'
-            for text in row
+            f'<td class="{"ns" if text == NOT_SIGNIFICANT else "sig"}"'
+            + (f' title="{html.escape(f"{pair}: {note}")}"' if note else "")
+            + f">{html.escape(text)}</td>"
+            for text, note in zip(row, row_notes, strict=True)
         )
         body.append(f"<tr><th>{html.escape(pair)}</th>{cells}</tr>")
     return (

@@ -1,4 +1,4 @@
-"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--json]``: Table 1 and the full report."""
+"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--mixed] [--json]``: Table 1, report."""
 
 from __future__ import annotations
 
@@ -25,8 +25,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "with a 'responses' table or view): per item a repeated-measures ANOVA with "
             "sphericity test and Greenhouse-Geisser correction, the role x expression ANOVA, "
             "Friedman's test, post-hoc comparisons of the condition pairs and Wilcoxon "
-            "signed-rank checks. Writes report.html, table1.{md,tex,html,csv}, anova.csv, "
-            "posthoc.csv and the plots into --out."
+            "signed-rank checks, effect sizes (generalized eta squared, Cohen's d_z with 95% "
+            "intervals). Writes report.html, table1.{md,tex,html,csv}, anova.csv, posthoc.csv, "
+            "effects.csv and the plots into --out; with --mixed also mixed.csv and "
+            "mixed_contrasts.csv."
         ),
     )
     parser.add_argument("data", type=Path, help="tidy responses .csv or study .db")
@@ -41,6 +43,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--columns",
         help="Table 1's items, comma-separated (default: agent_liking,stiff,warm,boring,"
         "amusing,cold)",
+    )
+    parser.add_argument(
+        "--mixed",
+        action="store_true",
+        help="also fit per item the linear mixed model (lme4/lmerTest) and the cumulative link "
+        "mixed model (ordinal::clmm) with participants and riddles as random effects; the data "
+        "need a 'riddle' column",
     )
     parser.add_argument("--json", action="store_true", help="print the results as one JSON object")
     parser.set_defaults(func=run)
@@ -82,7 +91,11 @@ def run(args: argparse.Namespace) -> int:
     columns = None
     if args.columns is not None:
         columns = [name.strip() for name in args.columns.split(",") if name.strip()]
-    study = analyze(responses, posthoc=args.posthoc, columns=columns)
+    if args.mixed:
+        from analysis.mixed import require_stimulus
+
+        require_stimulus(responses, source=str(args.data))
+    study = analyze(responses, posthoc=args.posthoc, columns=columns, mixed=args.mixed)
     written = write_private(study, args.out, source=args.data.name)
     if args.json:
         print(json.dumps(to_json_dict(study), allow_nan=False))

@@ -100,3 +100,44 @@ def test_unknown_column_option(
     status = main(["analyze", str(small_csv), "--out", str(tmp_path), "--columns", "hot"])
     assert status == 2
     assert "laughlab: error: Table 1 column(s) 'hot' not in the data" in capsys.readouterr().err
+
+
+def test_mixed_json_has_the_contract_shape(
+    small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    status = main(["analyze", str(small_csv), "--out", str(tmp_path), "--mixed", "--json"])
+    assert status == 0
+    document = json.loads(capsys.readouterr().out)
+    assert set(document) == {"posthoc_method", "items", "table1", "mixed"}
+    assert list(document["mixed"]) == ["funny", "cold"]
+    terms = ["conditionSL", "conditionLS", "conditionLL"]
+    for entry in document["mixed"].values():
+        assert set(entry) == {"lmm", "clmm"}
+        lmm, clmm = entry["lmm"], entry["clmm"]
+        assert set(lmm) == {"fixed", "variances", "reml_loglik", "singular"}
+        assert list(lmm["fixed"]) == ["(Intercept)", *terms]
+        for values in lmm["fixed"].values():
+            assert set(values) == {"estimate", "se", "df", "t", "p"}
+        assert set(lmm["variances"]) == {"participant", "riddle", "residual"}
+        assert set(clmm) == {"thresholds", "fixed", "variances", "loglik", "singular"}
+        assert list(clmm["thresholds"]) == ["1|2", "2|3", "3|4", "4|5"]
+        assert list(clmm["fixed"]) == terms
+        for values in clmm["fixed"].values():
+            assert set(values) == {"estimate", "se", "z", "p"}
+        assert set(clmm["variances"]) == {"participant", "riddle"}
+        assert isinstance(lmm["singular"], bool)
+        assert isinstance(clmm["singular"], bool)
+    assert (tmp_path / "mixed.csv").is_file()
+    assert (tmp_path / "mixed_contrasts.csv").is_file()
+
+
+def test_mixed_without_riddle_column_is_one_line_exit_2(
+    tmp_path: Path, tidy_text: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = tmp_path / "no_riddles.csv"
+    data.write_text(tidy_text, encoding="utf-8")
+    assert main(["analyze", str(data), "--out", str(tmp_path / "out"), "--mixed"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"laughlab: error: {data}: the mixed models need a 'riddle' column")
+    assert not (tmp_path / "out").exists()

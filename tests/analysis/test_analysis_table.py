@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 
 import pandas as pd
@@ -109,7 +110,20 @@ def test_latex_uses_booktabs(study: StudyAnalysis) -> None:
 def test_html_and_csv(study: StudyAnalysis) -> None:
     html = to_html(study.table1)
     assert html.count("<tr>") == 7
-    assert '<td class="sig">LS***</td>' in html
+    assert '<td class="sig" title="SL-LS: d_z = ' in html
+    assert '">LS***</td>' in html
+    plain = to_html(dataclasses.replace(study.table1, notes=()))
+    assert '<td class="sig">LS***</td>' in plain
+    assert "title=" not in plain
     rows = list(csv.reader(io.StringIO(to_csv(study.table1))))
     assert rows[0] == ["pair", *TABLE1_COLUMNS]
     assert [row[0] for row in rows[1:]] == list(PAPER_PAIRS)
+
+
+def test_notes_are_the_effect_sizes(study: StudyAnalysis) -> None:
+    table = study.table1
+    warm = study.items["warm"].effects.set_index(["a", "b"]).loc[("LL", "LS")]
+    expected = f"d_z = {warm['d_z']:.2f} [{warm['ci_low']:.2f}, {warm['ci_high']:.2f}]"
+    assert table.notes[table.pairs.index("LL-LS")][table.columns.index("warm")] == expected
+    with pytest.raises(AnalysisError, match="Table 1 notes must be one row per pair"):
+        dataclasses.replace(table, notes=(("x",),))
