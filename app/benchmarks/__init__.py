@@ -7,5 +7,13 @@ otherwise). Keys are fixed by the issues that define them (``analysis_10k_s``, `
 
 from __future__ import annotations
 
-BENCHMARK_MODULES = ("corpus", "synthesis", "render", "experiment", "analysis", "desktop")
+BENCHMARK_MODULES = (
+    "corpus",
+    "synthesis",
+    "transcription",
+    "render",
+    "experiment",
+    "analysis",
+    "desktop",
+)
 """Modules of :mod:`app.benchmarks`, run in this order."""

@@ -141,3 +141,14 @@ def test_a_bad_recording_exits_2_from_the_installed_command(tmp_path: Path) -> N
     assert result.stderr.strip() == (
         f"laughlab: error: {path}: the recording is silent (peak 0, below 0.0001)"
     )
+
+
+@pytest.mark.slow
+def test_bench_reports_the_transcription_realtime_factor() -> None:
+    from app.benchmarks import BENCHMARK_MODULES
+    from app.benchmarks.transcription import run
+
+    assert "transcription" in BENCHMARK_MODULES
+    figures = run(quick=True)
+    # The goal is 20x on the CI machine; a loaded one may run slower, never 10 times slower.
+    assert figures["transcribe_realtime_factor"] > 10
