@@ -239,7 +239,11 @@ def train_model(
     from synthesis.lipjaw import fit_cgm
     from synthesis.lipjaw.model import accumulate
     from synthesis.transcription import TranscriberStatistics
-    from synthesis.transcription.training import AUGMENTED_COPIES, episode_features
+    from synthesis.transcription.training import (
+        AUGMENTED_COPIES,
+        calibration_sample,
+        episode_features,
+    )
 
     corpus = open_corpus(corpus_dir)
     template = LipJawModel()
@@ -267,7 +271,7 @@ def train_model(
         context=template.context,
         boundary_seconds=template.boundary_seconds,
     )
-    transcriber = Transcriber().fit(heard).calibrate(recordings)
+    transcriber = Transcriber().fit(heard).calibrate(calibration_sample(recordings))
     meta = _corpus_meta(corpus, total)
     return LaughModel(lipjaw, library, DEFAULT_GAINS, meta, transcriber=transcriber)
 

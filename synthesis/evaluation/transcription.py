@@ -32,6 +32,7 @@ import numpy as np
 from synthesis.phonemes import PHONEMES, VOICED
 from synthesis.transcription.augment import VoiceChange, change_voice
 from synthesis.transcription.model import Transcriber, TranscriberStatistics
+from synthesis.transcription.training import calibration_sample
 
 BOUNDARY_TOLERANCE_FRAMES = 4
 """40 ms at 100 frames/s."""
@@ -166,7 +167,8 @@ def fit_on(items: Iterable[Labelled], **settings: float) -> Transcriber:
     for item in chosen:
         statistics.add(item.features, item.segments)
     transcriber = Transcriber(**settings).fit(statistics)  # type: ignore[arg-type]
-    return transcriber.calibrate((i.features, i.segments) for i in chosen if i.copy == 0)
+    originals = [(i.features, i.segments) for i in chosen if i.copy == 0]
+    return transcriber.calibrate(calibration_sample(originals))
 
 
 def score(

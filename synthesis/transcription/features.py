@@ -68,6 +68,7 @@ _FFT = 512
 _MEL_BANDS = 24
 _CONTEXT = 5  # frames each side (50 ms)
 _STEP = 3  # frames ahead and behind for the level's change (30 ms)
+_FORMANT_STEP = 0.02  # s: formants move slowly; every other frame halves their cost
 _FLOOR_DB = -80.0
 
 
@@ -185,7 +186,7 @@ def _formants(audio: np.ndarray, n_frames: int) -> list[np.ndarray]:
     times = np.arange(n_frames) / PROSODY_RATE
     try:
         formant = parselmouth.Sound(copy, sampling_frequency=11000.0).to_formant_burg(
-            time_step=1.0 / PROSODY_RATE, max_number_of_formants=5, maximum_formant=5500.0
+            time_step=_FORMANT_STEP, max_number_of_formants=5, maximum_formant=5500.0
         )
     except parselmouth.PraatError:  # shorter than Burg's 50 ms window
         return [np.zeros(n_frames), np.zeros(n_frames)]

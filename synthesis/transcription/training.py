@@ -7,7 +7,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from synthesis.corpus.format import Episode
-from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme
+from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme, Prosody
 from synthesis.transcription.augment import change_voice, random_change
 from synthesis.transcription.model import Transcriber, TranscriberStatistics
 
@@ -29,29 +29,47 @@ def frame_segments(request: LaughRequest, n_frames: int) -> list[tuple[int, int,
 
 
 Labelled = tuple[np.ndarray, list[tuple[int, int, str]]]
-AUGMENTED_COPIES = 2
-"""Changed copies of each episode trained on besides the episode itself."""
+AUGMENTED_COPIES = 1
+"""Changed copies of each episode trained on besides the episode itself (two would add a few
+points on another voice for half as much training time again; ``docs/transcription.md``)."""
+CALIBRATION_RECORDINGS = 50
+"""Training episodes decoded to learn the silence-edge offsets (evenly spread)."""
 
 
-def recording_features(samples: np.ndarray, sample_rate: float) -> np.ndarray:
-    """Features of a recording the way :func:`~synthesis.transcription.transcribe` reads it."""
+def calibration_sample(recordings: list[Labelled]) -> list[Labelled]:
+    """At most :data:`CALIBRATION_RECORDINGS` of ``recordings``, evenly spread."""
+    if len(recordings) <= CALIBRATION_RECORDINGS:
+        return recordings
+    chosen = np.linspace(0, len(recordings) - 1, CALIBRATION_RECORDINGS).round().astype(int)
+    return [recordings[i] for i in chosen]
+
+
+def recording_features(
+    samples: np.ndarray, sample_rate: float, prosody: Prosody | None = None
+) -> np.ndarray:
+    """Features of a recording the way :func:`~synthesis.transcription.transcribe` reads it.
+
+    ``prosody``: Praat's prosody of these samples when it is at hand (an episode's), else
+    measured here.
+    """
     from synthesis.prosody import extract_prosody
     from synthesis.transcription.features import frame_features
 
-    prosody = extract_prosody(samples - samples.mean(), sample_rate)
+    if prosody is None:
+        prosody = extract_prosody(samples - samples.mean(), sample_rate)
     return frame_features(samples, sample_rate, prosody)
 
 
 def episode_features(episode: Episode, *, copies: int = 0) -> list[Labelled]:
     """An episode's frame features and labelled frames, and those of ``copies`` changed copies.
 
-    The copies' changes are drawn from a generator seeded by the episode's id, so training is
-    deterministic.
+    The episode's own features use the Praat prosody its loader measured. The copies' changes
+    are drawn from a generator seeded by the episode's id, so training is deterministic.
     """
     from synthesis.audio import read_audio
 
     samples, rate = read_audio(episode.audio_path)
-    features = recording_features(samples, rate)
+    features = recording_features(samples, rate, episode.request.prosody)
     out = [(features, frame_segments(episode.request, features.shape[0]))]
     seed = [int.from_bytes(episode.id.encode()[-8:], "little"), len(episode.id)]
     rng = np.random.default_rng(seed)
@@ -72,12 +90,16 @@ def _stretched(request: LaughRequest, factor: float) -> LaughRequest:
 def fit_transcriber(
     episodes: Iterable[Episode], *, copies: int = AUGMENTED_COPIES, **settings: float
 ) -> Transcriber:
-    """A transcriber fitted on ``episodes`` and ``copies`` changed copies of each.
+    """A transcriber fitted on ``episodes`` and ``copies`` changed copies of each, calibrated.
 
     ``settings`` as for :class:`Transcriber`.
     """
     statistics = TranscriberStatistics.empty()
+    originals = []
     for episode in episodes:
-        for features, segments in episode_features(episode, copies=copies):
+        labelled = episode_features(episode, copies=copies)
+        for features, segments in labelled:
             statistics.add(features, segments)
-    return Transcriber(**settings).fit(statistics)  # type: ignore[arg-type]
+        originals.append(labelled[0])
+    transcriber = Transcriber(**settings).fit(statistics)  # type: ignore[arg-type]
+    return transcriber.calibrate(calibration_sample(originals))
