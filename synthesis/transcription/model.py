@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Self
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from synthesis.errors import SynthesisError
 from synthesis.phonemes import PHONEMES, phoneme_index
@@ -168,10 +169,12 @@ class Transcriber:
         self._check_fitted()
         standard = (features - self.feature_mean_) / self.feature_scale_
         out = np.empty((standard.shape[0], N_CLASSES))
-        for k in range(N_CLASSES):
-            centred = (standard - self.means_[k]).T
-            z = np.linalg.solve(self._cholesky[k], centred)
-            out[:, k] = -0.5 * np.sum(z * z, axis=0) - self._log_norm[k]
+        # Small systems: one BLAS thread beats several fighting over the cores.
+        with threadpool_limits(limits=1, user_api="blas"):
+            for k in range(N_CLASSES):
+                centred = (standard - self.means_[k]).T
+                z = np.linalg.solve(self._cholesky[k], centred)
+                out[:, k] = -0.5 * np.sum(z * z, axis=0) - self._log_norm[k]
         return out - 0.5 * N_FEATURES * np.log(2 * np.pi)
 
     def decode(self, features: np.ndarray) -> list[tuple[int, int, str]]:
