@@ -91,17 +91,30 @@ def _speech(config: StudyConfig) -> str:
 
 def _laughs(config: StudyConfig) -> str:
     from synthesis.errors import SynthesisError
-    from synthesis.io import read_request
+    from synthesis.io import RECORDING_SUFFIXES, read_request
 
     described = []
     for key in ("speaks_laugh", "listens_laugh"):
         path = getattr(config.agent, key)
         try:
+            if Path(path).suffix.lower() in RECORDING_SUFFIXES:
+                described.append(_recorded_laugh(Path(path)))
+                continue
             request = read_request(path)
         except SynthesisError as error:
             raise ExperimentError(f"{config.path}: agent.{key}: {error}") from None
         described.append(f"{Path(path).name} ({request.duration:.2f} s)")
     return "reactions: " + ", ".join(described)
+
+
+def _recorded_laugh(path: Path) -> str:
+    """A recorded reaction laugh, read as the session will (transcribed by the shipped model)."""
+    from synthesis.bundle import default_model
+    from synthesis.io import read_recording
+
+    recording = read_recording(path, transcriber=default_model().transcriber)
+    duration = recording.request.duration
+    return f"{path.name} (recorded, {duration:.2f} s, sha256 {recording.sha256[:12]})"
 
 
 def _simulation_voices(config: StudyConfig) -> str:

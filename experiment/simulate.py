@@ -198,9 +198,14 @@ def _action_code(action: session.Action) -> int:
 def _reaction_seconds(action: session.PlayReaction) -> float:
     if action.duration_s is not None:
         return action.duration_s
-    from synthesis.io import read_request
+    from synthesis.io import RECORDING_SUFFIXES, read_request
 
     assert action.laugh is not None
+    if action.laugh.suffix.lower() in RECORDING_SUFFIXES:  # a recorded laugh lasts as it sounds
+        from synthesis.audio import read_audio
+
+        samples, rate = read_audio(action.laugh)
+        return samples.size / rate
     return read_request(action.laugh).duration
 
 

@@ -17,6 +17,7 @@ from experiment.speech import Speech, SpeechCache, load_recording
 from synthesis.audio import resample
 from synthesis.bundle import LaughModel
 from synthesis.expressions import SmileKind, smile
+from synthesis.model import LaughRequest
 from synthesis.speech import speech_motion
 from synthesis.timeline import compose
 from synthesis.voice.voices import VoiceName
@@ -64,13 +65,21 @@ def laughing(
     fps: float = FPS,
     voice: VoiceName = "female",
 ) -> Cue:
-    """A laugh from its request file, performed: the realizer's motion and the laughter voice."""
-    from synthesis.io import read_request
-    from synthesis.perform import perform
+    """A laugh from its request file, performed: the realizer's motion and the laughter voice.
 
-    performed = perform(
-        read_request(request_path), model, fps=fps, sample_rate=sample_rate, idle=False, voice=voice
-    )
+    A recording (``.wav``, ``.flac``) is heard as it is (resampled to ``sample_rate``), with the
+    motion synthesized from its transcription on its own prosody.
+    """
+    from synthesis.io import RECORDING_SUFFIXES, read_recording, read_request
+    from synthesis.perform import perform
+    from synthesis.transcription import LaughRecording
+
+    laugh: LaughRecording | LaughRequest
+    if request_path.suffix.lower() in RECORDING_SUFFIXES:
+        laugh = read_recording(request_path, transcriber=model.transcriber)
+    else:
+        laugh = read_request(request_path)
+    performed = perform(laugh, model, fps=fps, sample_rate=sample_rate, idle=False, voice=voice)
     animation = performed.animation
     assert animation is not None  # a model was given
     return Cue(animation.names, animation.values, fps, performed.sound, sample_rate)

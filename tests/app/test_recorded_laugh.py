@@ -152,3 +152,36 @@ def test_bench_reports_the_transcription_realtime_factor() -> None:
     figures = run(quick=True)
     # The goal is 20x on the CI machine; a loaded one may run slower, never 10 times slower.
     assert figures["transcribe_realtime_factor"] > 10
+
+
+@pytest.mark.slow
+def test_a_study_with_recorded_laughs_runs_through_simulate(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from app.cli import main
+    from synthesis.resources import ASSETS
+
+    english = ASSETS / "studies" / "riddles-en.toml"
+    text = english.read_text(encoding="utf-8").replace('"../', f'"{english.parent.parent}/')
+    for reaction in ("reaction-short.json", "reaction-long.json"):
+        assert reaction in text
+        text = text.replace(f"{english.parent.parent}/laughs/{reaction}", str(recording))
+    config = tmp_path / "recorded.toml"
+    config.write_text(text, encoding="utf-8")
+    assert main(["check", str(config)]) == 0
+    assert "laugh.wav (recorded, 1.85 s, sha256 " in capsys.readouterr().out
+    arguments = ["simulate", "--config", str(config), "--participants", "1"]
+    arguments += ["--db", str(tmp_path / "study.db"), "--cache", str(tmp_path / "cache")]
+    assert main(arguments) == 0
+    assert "36 answers" in capsys.readouterr().out
+
+
+def test_the_session_plays_a_recorded_laugh_as_it_is(recording: Path) -> None:
+    from app.desktop.media import laughing
+    from synthesis.audio import read_audio, resample
+    from synthesis.bundle import default_model
+
+    cue = laughing(recording, default_model(), sample_rate=48000)
+    samples, rate = read_audio(recording)
+    np.testing.assert_array_equal(cue.sound, resample(samples, round(rate), 48000))
+    assert cue.values.shape[0] == pytest.approx(samples.size / rate * cue.fps, abs=2)
