@@ -8,8 +8,9 @@ the key and the bad value: ``study.toml: listener.end_silence_s must be > 0 (-1)
 
 from __future__ import annotations
 
+import hashlib
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import cast
 
@@ -104,6 +105,10 @@ class AgentConfig:
     listens_laugh: Path = LAUGHS / "reaction-long.json"
     smile_s: float = 2.5
     laugh_voice: VoiceName = "female"
+    speaks_laugh_sha256: str = ""
+    """sha256 of the ``speaks_laugh`` file as the study file was read (logged with each laugh)."""
+    listens_laugh_sha256: str = ""
+    """The same for ``listens_laugh``."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -393,7 +398,20 @@ def _agent(table: Table, base: Path) -> AgentConfig:
         if not laugh.is_file():
             raise table.error(key, "names no laugh request file", str(laugh))
     table.finish()
-    return config
+    # Which file a participant heard, recording or request: its digest goes with every trial.
+    return replace(
+        config,
+        speaks_laugh_sha256=file_sha256(config.speaks_laugh),
+        listens_laugh_sha256=file_sha256(config.listens_laugh),
+    )
+
+
+def file_sha256(path: Path) -> str:
+    """The SHA-256 of a file's content, hex ("unreadable" if it cannot be read)."""
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return "unreadable"
 
 
 def _voice(table: Table) -> VoiceConfig:

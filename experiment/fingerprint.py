@@ -10,22 +10,16 @@ voices and devices are not part of the design: they may be tuned during a study.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 from typing import Any
 
-from experiment.config import StudyConfig
+from experiment.config import StudyConfig, file_sha256
 
 
 def _digest(path: Path | None) -> str | None:
     """The SHA-256 of a file's content (None for no file; the path itself does not count)."""
-    if path is None:
-        return None
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        return "unreadable"
+    return None if path is None else file_sha256(path)
 
 
 def design_of(config: StudyConfig) -> dict[str, Any]:

@@ -152,11 +152,13 @@ class StopListening:
 
 @dataclass(frozen=True, slots=True)
 class PlayReaction:
-    """The agent's reaction: a laugh (``laugh`` is its request file) or an amused smile."""
+    """The agent's reaction: a laugh (``laugh`` is its request file or recording, ``laugh_sha256``
+    its content's digest, logged with the trial) or an amused smile."""
 
     kind: Literal["laugh", "amused_smile", "polite_smile"]
     laugh: Path | None
     duration_s: float | None
+    laugh_sha256: str | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -377,8 +379,10 @@ class Session:
     def _reaction(self) -> list[Action]:
         trial, agent = self._current(), self.config.agent
         if trial.expression == "laughs":
-            laugh = agent.speaks_laugh if trial.role == "speaks" else agent.listens_laugh
-            return self._go("reaction", PlayReaction("laugh", laugh, None))
+            speaks = trial.role == "speaks"
+            laugh = agent.speaks_laugh if speaks else agent.listens_laugh
+            digest = agent.speaks_laugh_sha256 if speaks else agent.listens_laugh_sha256
+            return self._go("reaction", PlayReaction("laugh", laugh, None, digest))
         return self._go("reaction", PlayReaction("amused_smile", None, agent.smile_s))
 
     def _questionnaire(self, t: float) -> list[Action]:

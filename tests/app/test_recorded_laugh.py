@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
+import sqlite3
 import subprocess
 import sys
 from pathlib import Path
@@ -174,6 +177,14 @@ def test_a_study_with_recorded_laughs_runs_through_simulate(
     arguments += ["--db", str(tmp_path / "study.db"), "--cache", str(tmp_path / "cache")]
     assert main(arguments) == 0
     assert "36 answers" in capsys.readouterr().out
+    digest = hashlib.sha256(recording.read_bytes()).hexdigest()
+    with sqlite3.connect(tmp_path / "study.db") as database:
+        played = database.execute(
+            "SELECT detail FROM events WHERE what = 'PlayReaction' AND kind = 'action'"
+        ).fetchall()
+    laughs = [json.loads(detail) for (detail,) in played if '"laugh"' in detail]
+    assert laughs
+    assert all(laugh["laugh_sha256"] == digest for laugh in laughs if laugh["kind"] == "laugh")
 
 
 def test_the_session_plays_a_recorded_laugh_as_it_is(recording: Path) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+
 import pytest
 
 from experiment import session
@@ -83,7 +85,8 @@ def test_every_condition_flows_to_its_reaction(french: StudyConfig, condition: s
         ]  # fmt: skip
     if condition[1] == "L":
         laugh = french.agent.speaks_laugh if condition[0] == "S" else french.agent.listens_laugh
-        assert reaction == session.PlayReaction("laugh", laugh, None)
+        digest = hashlib.sha256(laugh.read_bytes()).hexdigest()
+        assert reaction == session.PlayReaction("laugh", laugh, None, digest)
     else:
         assert reaction == session.PlayReaction("amused_smile", None, french.agent.smile_s)
     questionnaire = trace[-1]
