@@ -15,6 +15,8 @@ ids
     ``check_participant_id``, ``shown``: valid participant IDs, bad values cut in messages.
 fingerprint
     ``design_of``, ``design_changes``: the study's design as stored in its database.
+digests
+    ``file_sha256``: the digest of a file a study names (which laugh was played).
 session
     ``Session``: the pure state machine (events in, actions out, timestamped log).
 listener

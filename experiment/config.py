@@ -8,7 +8,6 @@ the key and the bad value: ``study.toml: listener.end_silence_s must be > 0 (-1)
 
 from __future__ import annotations
 
-import hashlib
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -16,6 +15,7 @@ from typing import cast
 
 from experiment._toml import Table
 from experiment.design import CONDITIONS, ITEMS, Condition, Role
+from experiment.digests import file_sha256
 from experiment.errors import ExperimentError
 from experiment.ids import check_participant_id, shown
 from experiment.orders import ALTERNATING_ORDERS, check_order
@@ -106,9 +106,8 @@ class AgentConfig:
     smile_s: float = 2.5
     laugh_voice: VoiceName = "female"
     speaks_laugh_sha256: str = ""
-    """sha256 of the ``speaks_laugh`` file as the study file was read (logged with each laugh)."""
     listens_laugh_sha256: str = ""
-    """The same for ``listens_laugh``."""
+    """SHA-256 of the two laugh files as the study file was read (logged with each laugh)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -399,19 +398,8 @@ def _agent(table: Table, base: Path) -> AgentConfig:
             raise table.error(key, "names no laugh request file", str(laugh))
     table.finish()
     # Which file a participant heard, recording or request: its digest goes with every trial.
-    return replace(
-        config,
-        speaks_laugh_sha256=file_sha256(config.speaks_laugh),
-        listens_laugh_sha256=file_sha256(config.listens_laugh),
-    )
-
-
-def file_sha256(path: Path) -> str:
-    """The SHA-256 of a file's content, hex ("unreadable" if it cannot be read)."""
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        return "unreadable"
+    speaks, listens = file_sha256(config.speaks_laugh), file_sha256(config.listens_laugh)
+    return replace(config, speaks_laugh_sha256=speaks, listens_laugh_sha256=listens)
 
 
 def _voice(table: Table) -> VoiceConfig:

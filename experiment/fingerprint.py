@@ -14,7 +14,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from experiment.config import StudyConfig, file_sha256
+from experiment.config import StudyConfig
+from experiment.digests import file_sha256
 
 
 def _digest(path: Path | None) -> str | None:
