@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.participants <= 1000:
         raise CommandError(f"--participants={args.participants} must be in 1..1000")
     if wants_window(args):
-        from app.desktop.demo import run_window_demo
+        from app.demo.window import run_window_demo
 
         return run_window_demo(args.out)
     from app.demo.headless import run_headless

@@ -21,8 +21,9 @@ import pytest
 from test_desktop_session import Participant, save_png
 
 from app.commands.demo import wants_window
+from app.demo.studies import DEMO_STUDY
+from app.demo.window import DATABASE, RecordedParticipant, run_window_demo
 from app.desktop import DesktopApp
-from app.desktop.demo import DATABASE, DEMO_STUDY, RecordedParticipant, run_window_demo
 from experiment import session
 from experiment.config import load_config
 from experiment.design import ITEMS

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.demo.studies import DEMO_STUDY
 from app.desktop.app import DesktopApp
 from app.desktop.launch import DesktopOptions, run_desktop
 from app.desktop.media import resample
@@ -26,9 +27,7 @@ from experiment.config import Riddle, StudyConfig, load_config
 from experiment.listener import SAMPLE_RATE
 from experiment.simulate import Telling, tell_riddle
 from experiment.speech import SpeechCache
-from synthesis.resources import ASSETS
 
-DEMO_STUDY = ASSETS / "studies" / "demo-en.toml"
 PARTICIPANT = "demo"
 TRIALS = 2
 """The demo ends after the agent's riddle (SL) and the user's (LL)."""
