@@ -196,14 +196,9 @@ def to_listener_pcm(samples: np.ndarray, sample_rate: float) -> bytes:
     sample_rate : float
         Their rate in Hz (resampled by a polyphase filter when it is not 16 kHz).
     """
-    from fractions import Fraction
+    from synthesis.audio import resample
 
-    from scipy.signal import resample_poly
-
-    samples = np.asarray(samples, dtype=np.float64)
-    if round(sample_rate) != SAMPLE_RATE:
-        ratio = Fraction(SAMPLE_RATE, round(sample_rate)).limit_denominator(1000)
-        samples = resample_poly(samples, ratio.numerator, ratio.denominator)
+    samples = resample(samples, round(sample_rate), SAMPLE_RATE, dtype=np.float64)
     return (np.clip(samples, -1.0, 1.0) * 32767.0).round().astype("<i2").tobytes()
 
 

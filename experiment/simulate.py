@@ -78,10 +78,10 @@ def tell_riddle(
 
 
 def _spoken(cache: SpeechCache, text: str, voice: str, rate: int) -> np.ndarray:
-    from scipy.signal import resample_poly
+    from synthesis.audio import resample
 
     speech = cache.speak(text, voice=voice, rate=rate, pitch=50)
-    return np.asarray(resample_poly(speech.samples, SAMPLE_RATE // 10, speech.sample_rate // 10))
+    return resample(speech.samples, speech.sample_rate, SAMPLE_RATE, dtype=np.float64)
 
 
 class _Clock:

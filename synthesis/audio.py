@@ -61,18 +61,22 @@ def write_wav(
     wavfile.write(str(path), int(sample_rate), pcm)
 
 
-def resample(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+def resample(
+    samples: np.ndarray, rate: int, target: int, *, dtype: type[np.floating] = np.float32
+) -> np.ndarray:
     """Mono float samples from ``rate`` to ``target`` Hz [shape=(n',)] (polyphase filter).
 
-    The one resampler of laughlab: sounds for the speakers, recordings for analysis.
-    Returns float32 samples clipped to [-1, 1]; the samples themselves when the rates agree.
+    The one resampler of laughlab: sounds for the speakers, speech for the listener,
+    recordings for analysis. Returns samples of ``dtype`` (float32 for sound devices, float64
+    where more processing follows) clipped to [-1, 1]; the samples themselves when the rates
+    agree.
     """
     from scipy.signal import resample_poly
 
     if rate == target:
-        return np.asarray(samples, dtype=np.float32)
-    ratio = Fraction(target, rate).limit_denominator(1000)
+        return np.asarray(samples, dtype=dtype)
+    ratio = Fraction(int(target), int(rate)).limit_denominator(1000)
     resampled = resample_poly(
         np.asarray(samples, dtype=np.float64), ratio.numerator, ratio.denominator
     )
-    return np.clip(resampled, -1.0, 1.0).astype(np.float32)
+    return np.clip(resampled, -1.0, 1.0).astype(dtype)

@@ -111,9 +111,8 @@ def _reaction_figure(quick: bool) -> dict[str, float]:
 def _through_sink(runs: int) -> float:
     """The median reaction latency (ms) over ``runs`` tellings, in a process whose environment
     points at a running null sink."""
-    from scipy.signal import resample_poly
-
     from experiment.loopback import run_loopback
+    from synthesis.audio import resample
     from synthesis.io import read_request
     from synthesis.resources import ASSETS
     from synthesis.voice import synthesize_laugh
@@ -125,7 +124,7 @@ def _through_sink(runs: int) -> float:
     figures = []
     for telling in tellings:
         samples = np.frombuffer(telling.pcm, dtype="<i2").astype(np.float64) / 32768.0
-        at_48k = resample_poly(samples, 3, 1)
+        at_48k = resample(samples, 16000, 48000, dtype=np.float64)
         result = run_loopback(
             at_48k,
             (telling.answer_start_s, telling.answer_end_s),
