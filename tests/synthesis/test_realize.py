@@ -13,6 +13,7 @@ import pytest
 from synthesis import Animation, LaughRequest, Phoneme, SynthesisError
 from synthesis.bundle import LaughModel, default_model
 from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS, LIP_JAW_CHANNELS, body_channels
+from synthesis.formats import read_animation
 from synthesis.io import read_request
 from synthesis.realize import SelectionMethod, realize, realize_with_report
 from synthesis.resources import ASSETS
@@ -146,7 +147,25 @@ def test_synth_command_writes_every_format(tmp_path: Path, suffix: str) -> None:
     assert report["frames"] == 73
     assert report["cost"] >= 0
     assert report["synth_ms"] > 0
-    assert out.stat().st_size > 0
+    # The file holds this laugh: read back (bvhio for .bvh), its channels follow the realizer's.
+    expected = realize(with_prosody(read_request(DEMO)), default_model(), fps=25.0)
+    if suffix == ".bvh":
+        import bvhio
+
+        root = bvhio.readAsHierarchy(str(out))
+        assert len(root.Keyframes) == expected.n_frames
+        return
+    written = read_animation(out)
+    assert abs(written.duration - expected.duration) < 0.05
+    shared = [n for n in ("open_jaw", "head_pitch", "vt6.pitch") if n in written.names]
+    assert shared, written.names[:10]
+    for name in shared:
+        mine = np.interp(
+            np.arange(written.n_frames) / written.fps,
+            np.arange(expected.n_frames) / expected.fps,
+            expected.column(name),
+        )
+        assert np.corrcoef(written.column(name), mine)[0, 1] > 0.95, name
 
 
 @pytest.mark.parametrize(
