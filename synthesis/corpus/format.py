@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +17,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import MOTION_CHANNELS, channel_unit
-from synthesis.model import LaughRequest, Track, fit_prosody
+from synthesis.model import LaughRequest, Track, check_fps, fit_prosody
 from synthesis.phonemes import normalize_label
 
 FORMAT_NAME = "laughlab-corpus"
@@ -132,9 +131,10 @@ def open_corpus(root: str | Path) -> Corpus:
         raise _fail(path, f"not a {FORMAT_NAME} manifest (format={_get(data, 'format')!r})")
     if _get(data, "version") != FORMAT_VERSION:
         raise _fail(path, f"unsupported version ({_get(data, 'version')!r}; laughlab reads 1)")
-    fps = float(_require(data, "fps", (int, float), path))
-    if not math.isfinite(fps) or fps <= 0:
-        raise _fail(path, f"fps must be > 0 ({fps!r})")
+    try:
+        fps = check_fps(_require(data, "fps", (int, float), path))
+    except SynthesisError as error:
+        raise _fail(path, str(error)) from None
     channels = tuple(c["name"] for c in _require(data, "channels", list, path))
     subjects = tuple(_subject(s, path) for s in _require(data, "subjects", list, path))
     known = {s.id for s in subjects}

@@ -133,7 +133,7 @@ def test_simulate_refuses_a_folder_with_files(tmp_path: Path) -> None:
         ("not json", "unreadable manifest"),
         ('{"format": "other"}', "not a laughlab-corpus manifest"),
         ('{"format": "laughlab-corpus", "version": 9}', "unsupported version"),
-        ('{"format": "laughlab-corpus", "version": 1, "fps": -3}', "fps must be > 0"),
+        ('{"format": "laughlab-corpus", "version": 1, "fps": -3}', "fps=-3 must be in 1..1000"),
     ],
 )
 def test_bad_manifest_is_a_clear_error(tmp_path: Path, manifest: str, message: str) -> None:
