@@ -203,6 +203,7 @@ class LaughStream:
 
     def remaining(self) -> np.ndarray:
         """Every frame not yet emitted [shape=(n, len(names))]: the offline realizer's call."""
+        self.selection.decide_all()
         return self.next_frames(self.n_frames - self._next)
 
     def _sample_head_brow(self, i: int) -> None:

@@ -71,6 +71,18 @@ class OnlineSelection:
             out[k] = int(self._views[k].indices[local])
         return np.array(out, dtype=np.int64)
 
+    def decide_all(self) -> None:
+        """Decide every phoneme now, as the offline realizer does: the forward pass is run to
+        the end without checking for merged survivors, then one backtrack commits the rest."""
+        if self.method == "greedy":
+            while len(self._decided) < len(self._views):
+                self._decided.append(self._greedy_next())
+            return
+        while len(self._back) + 1 < len(self._views):
+            self._forward()
+        if len(self._decided) < len(self._views):
+            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+
     def advance(self) -> None:
         """Do one step of work ahead of need (a live stream calls this once per frame, so the
         forward pass is spread over the laugh instead of run in bursts)."""
