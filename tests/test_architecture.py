@@ -33,8 +33,8 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
 """Top-level names each package must never import."""
 
 LONG_MODULES: dict[str, str] = {
-    "experiment/storage.py": "the one storage layer (schema and its upgrade, leases, every "
-    "write through one transaction helper); the leases are the next part to move out",
+    "experiment/storage/database.py": "the one storage layer (schema and its upgrade, leases,"
+    " every write through one transaction helper), moved whole; split next",
 }
 """Modules over :data:`MAX_MODULE_LINES` lines today, with why (remove an entry once it fits)."""
 
