@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -64,10 +67,38 @@ def write_mp4(
             output_params=options,
             ffmpeg_log_level="error",
         )
-        writer.send(None)
-        for frame in frames:
-            writer.send(np.ascontiguousarray(frame))
-        writer.close()
+        log = Path(folder) / "ffmpeg.log"
+        try:
+            with _child_stderr_to(log):
+                writer.send(None)  # starts ffmpeg, whose messages go to the log
+            for frame in frames:
+                writer.send(np.ascontiguousarray(frame))
+            writer.close()
+        except (OSError, RuntimeError) as error:
+            raise OSError(_last_line(log) or str(error).split("FFMPEG COMMAND:")[0]) from None
+
+
+@contextlib.contextmanager
+def _child_stderr_to(path: Path) -> Iterator[None]:
+    """Point this process's stderr at ``path`` while a child starts, so that the child keeps
+    writing there and the terminal shows only laughlab's own one-line message."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with path.open("wb") as handle:
+            os.dup2(handle.fileno(), 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def _last_line(path: Path) -> str:
+    try:
+        lines = path.read_text(errors="replace").strip().splitlines()
+    except OSError:
+        return ""
+    return lines[-1].strip() if lines else ""
 
 
 def probe(path: Path) -> str:
