@@ -32,10 +32,7 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
 }
 """Top-level names each package must never import."""
 
-LONG_MODULES: dict[str, str] = {
-    "experiment/storage/database.py": "the one storage layer (schema and its upgrade, leases,"
-    " every write through one transaction helper), moved whole; split next",
-}
+LONG_MODULES: dict[str, str] = {}
 """Modules over :data:`MAX_MODULE_LINES` lines today, with why (remove an entry once it fits)."""
 
 LONG_FUNCTIONS: dict[str, str] = {}

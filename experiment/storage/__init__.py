@@ -61,18 +61,11 @@ export
     ``response_rows`` and the CSV export.
 """
 
-from experiment.storage.database import (
-    SCHEMA_VERSION,
-    TIDY_COLUMNS,
-    Lease,
-    StudyDatabase,
-    design_problem_in,
-    open_participant,
-    read_only,
-    response_rows,
-    write_protection,
-    write_responses_csv,
-)
+from experiment.storage.connection import read_only, write_protection
+from experiment.storage.database import StudyDatabase
+from experiment.storage.export import response_rows, write_responses_csv
+from experiment.storage.schema import SCHEMA_VERSION, TIDY_COLUMNS
+from experiment.storage.sessions import Lease, design_problem_in, open_participant
 
 __all__ = [
     "SCHEMA_VERSION",
