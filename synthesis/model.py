@@ -27,6 +27,10 @@ MAX_PHONEMES = 5000
 PROSODY_RATE = 100.0
 """Frames per second of prosody as Praat computes it for laughlab (10 ms steps)."""
 
+MAX_MOTION_VALUE = 1e5
+"""Largest magnitude a motion channel may take: face FAPs reach a few thousand FAPU (1024 shuts
+an eyelid) and rotations a few radians; anything near 1e5 is a broken file, not motion."""
+
 MIN_FPS, MAX_FPS = 1.0, 1000.0
 """Frame rates laughlab synthesizes, renders and reads motion at."""
 
@@ -318,6 +322,13 @@ class Track:
         if values.shape[1] != len(channels):
             raise SynthesisError(
                 f"values have {values.shape[1]} columns but there are {len(channels)} channels"
+            )
+        magnitude = np.abs(values)
+        if values.size and magnitude.max() > MAX_MOTION_VALUE:
+            frame, column = np.unravel_index(int(np.argmax(magnitude)), values.shape)
+            raise SynthesisError(
+                f"values must stay within ±{MAX_MOTION_VALUE:g}; {values[frame, column]:.4g} at "
+                f"frame {frame}, channel {channels[column].name!r}"
             )
         object.__setattr__(self, "values", values)
 

@@ -35,3 +35,33 @@ def test_an_ffmpeg_failure_is_one_line_with_its_reason(tmp_path: Path) -> None:
     assert "FFMPEG COMMAND" not in done.stderr
     # ffmpeg's own message reached laughlab's line only, not the terminal on its own.
     assert sum("Conversion failed" in line for line in lines) == 1
+
+
+def test_an_animation_with_absurd_rate_or_values_is_refused(tmp_path: Path) -> None:
+    import json
+
+    laugh = tmp_path / "laugh.json"
+    subprocess.run(
+        [LAUGHLAB, "synth", str(ASSETS / "laughs" / "reaction-short.json"), "--out", str(laugh)],
+        check=True,
+        capture_output=True,
+    )
+    animation = json.loads(laugh.read_text())
+    slow, loud = dict(animation, fps=1e-9), json.loads(laugh.read_text())
+    loud["values"][0][0] = 1e308
+    for name, content, expected in (
+        ("slow.json", slow, "fps=1e-09 must be in 1..1000"),
+        ("loud.json", loud, "values must stay within ±100000; 1e+308 at frame 0"),
+    ):
+        path = tmp_path / name
+        path.write_text(json.dumps(content))
+        done = subprocess.run(
+            [LAUGHLAB, "render", str(path), "--out", str(tmp_path / "x.png"), "--size", "64x64"],
+            check=False,
+            capture_output=True,
+            text=True,
+        )
+        assert done.returncode == 2
+        assert done.stderr.count("\n") == 1
+        assert expected in done.stderr
+        assert not (tmp_path / "x.png").exists()
