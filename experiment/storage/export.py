@@ -34,9 +34,6 @@ def response_rows(path: str | Path) -> list[tuple[object, ...]]:
             raise ExperimentError(f"{path}: not a readable study database ({error})") from None
 
 
-read_responses = response_rows
-"""The former name of :func:`response_rows`."""
-
 FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 """A text cell starting with one of these is a formula to a spreadsheet (OWASP, CSV injection)."""
 
