@@ -2,7 +2,10 @@
 
 Each module returns a flat mapping of benchmark key → number (medians unless the key says
 otherwise). Keys are fixed by the issues that define them (``analysis_10k_s``, ``vad_frame_us``,
-...); see ``laughlab bench --help``.
+...); see ``laughlab bench --help``. Two entries are not figures: ``"repetitions"`` (key → how
+many measurements its figure summarises) and, optionally, ``"machine"`` (fields added to the
+machine description). :mod:`app.benchmarks.reference` adds the reference workloads and the
+``<key>_per_ref`` ratios.
 """
 
 from __future__ import annotations

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -67,7 +68,7 @@ def full_analysis(responses: pd.DataFrame) -> None:
     to_markdown(study.table1)
 
 
-def run(quick: bool) -> dict[str, float]:
+def run(quick: bool) -> dict[str, Any]:
     responses = simulated_responses()
     full_analysis(responses.head(36 * 50))  # imports and first-call caches out of the timing
     times = []
@@ -79,6 +80,9 @@ def run(quick: bool) -> dict[str, float]:
         "analysis_10k_s": statistics.median(times),
         "analysis_mixed_s": mixed_seconds(quick),
         "power_s": power_seconds(quick),
+        "repetitions": {
+            key: len(times) for key in ("analysis_10k_s", "analysis_mixed_s", "power_s")
+        },
     }
 
 

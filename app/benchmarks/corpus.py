@@ -12,9 +12,10 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 
-def run(quick: bool) -> dict[str, float]:
+def run(quick: bool) -> dict[str, Any]:
     from synthesis.bundle import train_model
     from synthesis.corpus import simulate_corpus
 
@@ -29,4 +30,8 @@ def run(quick: bool) -> dict[str, float]:
             started = time.perf_counter()
             train_model(corpus)
             train.append(time.perf_counter() - started)
-    return {"corpus_build_s": statistics.median(build), "train_s": statistics.median(train)}
+    return {
+        "corpus_build_s": statistics.median(build),
+        "train_s": statistics.median(train),
+        "repetitions": {"corpus_build_s": len(build), "train_s": len(train)},
+    }

@@ -13,6 +13,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -72,13 +73,17 @@ def _measure_apart(frames: int, display: str) -> float:
     return float(done.stdout.strip().splitlines()[-1])
 
 
-def run(quick: bool) -> dict[str, float]:
+def run(quick: bool) -> dict[str, Any]:
     from app.benchmarks.display import virtual_display
     from app.errors import CommandError
 
     try:
         with virtual_display() as display:
-            return {"window_fps": _measure_apart(120 if quick else 600, display)}
+            frames = 120 if quick else 600
+            return {
+                "window_fps": _measure_apart(frames, display),
+                "repetitions": {"window_fps": frames - 1},  # frame-to-frame intervals
+            }
     except (CommandError, RuntimeError, subprocess.SubprocessError) as error:
         print(f"bench: window_fps not measured: {error}", file=sys.stderr)
         return {}

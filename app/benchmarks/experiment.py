@@ -23,7 +23,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -62,7 +62,7 @@ def _tellings(count: int) -> tuple[list[Telling], StudyConfig]:
     return tellings, config
 
 
-def _listener_figures(quick: bool) -> dict[str, float]:
+def _listener_figures(quick: bool) -> dict[str, Any]:
     from experiment.listener import Listener
 
     tellings, config = _tellings(8 if quick else 24)
@@ -82,10 +82,14 @@ def _listener_figures(quick: bool) -> dict[str, float]:
         "trigger_latency_ms_median": statistics.median(latencies),
         "trigger_latency_ms_max": max(latencies),
         "trigger_latency_ms_min": min(latencies),
+        "repetitions": {
+            "vad_frame_us": len(costs),
+            **{f"trigger_latency_ms_{name}": len(latencies) for name in ("median", "max", "min")},
+        },
     }
 
 
-def _reaction_figure(quick: bool) -> dict[str, float]:
+def _reaction_figure(quick: bool) -> dict[str, Any]:
     """``reaction_latency_ms`` measured in a child process that uses the private null sink."""
     from app.benchmarks.null_sink import private_null_sink
     from app.errors import CommandError
@@ -105,7 +109,10 @@ def _reaction_figure(quick: bool) -> dict[str, float]:
     except (CommandError, OSError, subprocess.SubprocessError) as error:
         print(f"bench: reaction_latency_ms not measured: {error}", file=sys.stderr)
         return {}
-    return {"reaction_latency_ms": float(done.stdout.split()[-1])}
+    return {
+        "reaction_latency_ms": float(done.stdout.split()[-1]),
+        "repetitions": {"reaction_latency_ms": runs},
+    }
 
 
 def _through_sink(runs: int) -> float:
@@ -145,5 +152,7 @@ def _through_sink(runs: int) -> float:
     return statistics.median(figures)
 
 
-def run(quick: bool) -> dict[str, float]:
-    return {**_listener_figures(quick), **_reaction_figure(quick)}
+def run(quick: bool) -> dict[str, Any]:
+    listener, reaction = _listener_figures(quick), _reaction_figure(quick)
+    repetitions = {**listener.pop("repetitions"), **reaction.pop("repetitions", {})}
+    return {**listener, **reaction, "repetitions": repetitions}

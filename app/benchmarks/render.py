@@ -4,6 +4,8 @@
 different pose each time (FAP values and joint matrices uploaded), drawn and read back, without
 MSAA (what the window runs). ``window_fps_agent``: frames per second of the window's main loop under
 a private Xvfb, measured in a child process (a GLX window cannot share a process with EGL).
+``ref_gl_fill_ms``: the rendering reference (:mod:`app.benchmarks.reference`), measured in the
+same EGL context as the frames; the context's ``GL_RENDERER`` goes to the machine description.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
@@ -68,8 +71,10 @@ def _laugh_poses(model: AgentModel, count: int) -> list[Pose]:
     ]
 
 
-def _frame_times(repeats: int) -> np.ndarray:
+def _frame_times(repeats: int) -> tuple[np.ndarray, str, list[float]]:
+    """Frame times (ms), the context's GL renderer and the reference fill times (ms)."""
     from app.agent.model import build_agent
+    from app.benchmarks.reference import gl_fill_times, gl_renderer
     from app.render.camera import preset
     from app.render.offscreen import OffscreenRenderer
 
@@ -82,8 +87,9 @@ def _frame_times(repeats: int) -> np.ndarray:
         started = time.perf_counter()
         renderer.render(poses[i % len(poses)], camera)
         times.append(time.perf_counter() - started)
+    name, fills = gl_renderer(renderer.ctx), gl_fill_times(renderer.ctx, max(5, repeats // 10))
     renderer.release()
-    return np.array(times[5:]) * 1000.0
+    return np.array(times[5:]) * 1000.0, name, fills
 
 
 def _window_fps(frames: int) -> float:
@@ -105,10 +111,21 @@ def _window_fps(frames: int) -> float:
     return float(result.stdout.split()[-1]) if result.returncode == 0 else float("nan")
 
 
-def run(quick: bool) -> dict[str, float]:
-    times = _frame_times(30 if quick else 200)
+def run(quick: bool) -> dict[str, Any]:
+    from app.benchmarks.reference import GL_REFERENCE
+
+    times, renderer, fills = _frame_times(30 if quick else 200)
+    frames = 30 if quick else 200
     return {
         "render_frame_ms_median": float(np.median(times)),
         "render_frame_ms_p95": float(np.percentile(times, 95)),
-        "window_fps_agent": _window_fps(30 if quick else 200),
+        "window_fps_agent": _window_fps(frames),
+        GL_REFERENCE: float(np.median(fills)),
+        "machine": {"gl_renderer": renderer},
+        "repetitions": {
+            "render_frame_ms_median": len(times),
+            "render_frame_ms_p95": len(times),
+            "window_fps_agent": frames,
+            GL_REFERENCE: len(fills),
+        },
     }

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,7 @@ def ten_second_laughs(count: int, *, seed: int = 0) -> list[LaughRequest]:
     return laughs
 
 
-def run(quick: bool) -> dict[str, float]:
+def run(quick: bool) -> dict[str, Any]:
     from threadpoolctl import threadpool_limits
 
     from synthesis.bundle import default_model
@@ -84,4 +85,14 @@ def run(quick: bool) -> dict[str, float]:
         "stream_frame_us_p99": float(np.percentile(frame_costs["greedy"], 99)),
         "synth_first_frame_ms_viterbi": statistics.median(first_frames["viterbi"]),
         "stream_frame_us_p99_viterbi": float(np.percentile(frame_costs["viterbi"], 99)),
+        "repetitions": {
+            "voice_realtime_factor_16k": repeats,
+            "voice_realtime_factor_44k": repeats,
+            "synth_realtime_factor": len(factors),
+            "synth_realtime_factor_greedy": len(greedy_factors),
+            "synth_first_frame_ms": len(first_frames["greedy"]),
+            "stream_frame_us_p99": len(frame_costs["greedy"]),
+            "synth_first_frame_ms_viterbi": len(first_frames["viterbi"]),
+            "stream_frame_us_p99_viterbi": len(frame_costs["viterbi"]),
+        },
     }

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 
 RECORDING_RATE = 16000
 
 
-def run(quick: bool) -> dict[str, float]:
+def run(quick: bool) -> dict[str, Any]:
     from threadpoolctl import threadpool_limits
 
     from app.benchmarks.synthesis import ten_second_laughs
@@ -37,4 +38,7 @@ def run(quick: bool) -> dict[str, float]:
             started = time.perf_counter()
             transcribe(samples, RECORDING_RATE, transcriber)
             factors.append(samples.size / RECORDING_RATE / (time.perf_counter() - started))
-    return {"transcribe_realtime_factor": round(statistics.median(factors), 1)}
+    return {
+        "transcribe_realtime_factor": round(statistics.median(factors), 1),
+        "repetitions": {"transcribe_realtime_factor": len(factors)},
+    }
