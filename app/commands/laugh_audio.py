@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from app.commands.render import add_voice_options
 from app.errors import CommandError
 
 
@@ -28,18 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=0,
         help="seed of the natural contour (a request without prosody) and the voice's noise",
     )
-    parser.add_argument(
-        "--voice",
-        choices=("female", "male"),
-        default="female",
-        help="the laughter voice: register of the natural contour and vocal-tract length",
-    )
-    parser.add_argument(
-        "--room",
-        choices=("small", "none"),
-        default="small",
-        help="heard in a small room (default), or dry for a room that adds its own",
-    )
+    add_voice_options(parser)
     parser.set_defaults(func=run)
 
 

@@ -38,7 +38,9 @@ def run(args: argparse.Namespace) -> int:
     from app.render.inputs import load_playable
     from app.render.window import Window, WindowOptions, play
 
-    performance = load_playable(args.input, model=args.model, seed=args.seed)
+    performance = load_playable(
+        args.input, model=args.model, seed=args.seed, voice=args.voice, room=args.room
+    )
     model = build_agent()
     track = PoseTrack(model, performance.animation)
     window = Window(model, WindowOptions(size=size, fullscreen=args.fullscreen))

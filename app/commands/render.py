@@ -54,13 +54,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def add_performance_options(parser: argparse.ArgumentParser) -> None:
-    """``--model`` and ``--seed``: how a laugh request given as INPUT is performed."""
+    """``--model``, ``--seed``, ``--voice``, ``--room``: how a laugh request given as INPUT is
+    performed."""
     parser.add_argument(
         "--model", type=Path, help="model file for a laugh request (default: shipped)"
     )
     parser.add_argument(
         "--seed", type=int, default=0, help="seed of the laugh's contour, voice and motion noise"
     )
+    add_voice_options(parser)
+
+
+def add_voice_options(parser: argparse.ArgumentParser, *, room: bool = True) -> None:
+    """``--voice`` (and ``--room``): the laughter voice a laugh request is performed with."""
+    parser.add_argument(
+        "--voice",
+        choices=("female", "male"),
+        default="female",
+        help="the laughter voice: register of the natural contour the lips follow, tract length",
+    )
+    if room:
+        parser.add_argument(
+            "--room",
+            choices=("small", "none"),
+            default="small",
+            help="heard in a small room (default), or dry for a room that adds its own",
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,7 +94,9 @@ def run(args: argparse.Namespace) -> int:
     _check_paths(args.input, args.out)
     from app.render.inputs import load_playable
 
-    performance = load_playable(args.input, model=args.model, seed=args.seed)
+    performance = load_playable(
+        args.input, model=args.model, seed=args.seed, voice=args.voice, room=args.room
+    )
     if performance.animation.n_frames == 0:
         raise CommandError(f"{args.input}: the animation has no frames")
     from app.agent.model import build_agent

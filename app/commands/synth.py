@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from app.commands.render import add_voice_options
 from app.errors import CommandError
 
 if TYPE_CHECKING:
@@ -56,12 +57,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="seed of the natural contour (a request without prosody), the noise and idle motion",
     )
     parser.add_argument("--report", action="store_true", help="print a JSON report line")
-    parser.add_argument(
-        "--voice",
-        choices=("female", "male"),
-        default="female",
-        help="the laughter voice whose natural contour the lips follow (a request without prosody)",
-    )
+    add_voice_options(parser, room=False)
     parser.set_defaults(func=run)
 
 

@@ -13,6 +13,7 @@ from synthesis.model import Animation
 
 if TYPE_CHECKING:
     from synthesis.transcription import Transcriber
+    from synthesis.voice.voices import Room, VoiceName
 
 ANIMATION_SUFFIXES = (".npz", ".fap", ".bap", ".csv")
 """Suffixes that are always animation files (a ``.csv`` is a Live Link Face capture); a
@@ -45,7 +46,13 @@ def is_animation_file(path: Path) -> bool:
 
 
 def load_playable(
-    path: Path, *, model: Path | None = None, sample_rate: int = 44100, seed: int = 0
+    path: Path,
+    *,
+    model: Path | None = None,
+    sample_rate: int = 44100,
+    seed: int = 0,
+    voice: VoiceName = "female",
+    room: Room = "small",
 ) -> Playable:
     """The animation to show for ``path``: read directly, or performed from a laugh request
     with the model in ``model`` (default: the shipped one, read only when needed).
@@ -71,7 +78,14 @@ def load_playable(
         performed = perform(recording, laugh_model, sample_rate=rate, seed=seed)
         return Playable(performed.motion(), performed.voice(), rate, recorded=True)
     request = read_request(path)
-    performance = perform(request, load_model_or_default(model), sample_rate=sample_rate, seed=seed)
+    performance = perform(
+        request,
+        load_model_or_default(model),
+        sample_rate=sample_rate,
+        seed=seed,
+        voice=voice,
+        room=room,
+    )
     return Playable(performance.motion(), performance.voice(), sample_rate)
 
 
