@@ -126,7 +126,7 @@ class LaughStream:
         self.selection = OnlineSelection(model.headbrow, self.request, method=selection)
         if selection == "greedy":
             # Greedy choices need only the past: make them all now (microseconds each).
-            self.selection.index(len(self.request.phonemes) - 1)
+            self.selection.decide_all()
         self._head_brow = np.empty((self.n_frames, len(HEAD_BROW_CHANNELS)))
         self._head_brow_ready = 0
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
