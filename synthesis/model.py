@@ -43,6 +43,15 @@ def check_phoneme_count(count: int) -> None:
         )
 
 
+def check_seed(seed: object) -> int:
+    """``seed`` as a non-negative int, or :class:`SynthesisError` (the one check of a seed: the
+    contour, the voice, the realizer and the commands refuse the same values in the same words).
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+    return int(seed)
+
+
 def check_fps(fps: object) -> float:
     """``fps`` as a float in :data:`MIN_FPS`..:data:`MAX_FPS`, or :class:`SynthesisError`.
 

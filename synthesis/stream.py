@@ -45,7 +45,7 @@ from synthesis.layers import (
     duchenne_mouth,
 )
 from synthesis.lipjaw.model import Smoother
-from synthesis.model import LaughRequest, check_fps
+from synthesis.model import LaughRequest, check_fps, check_seed
 from synthesis.voice.contour import with_prosody
 
 SELECTION_METHODS = ("viterbi", "greedy")
@@ -69,9 +69,7 @@ class StreamOptions:
             raise SynthesisError(f"selection={self.selection!r} must be 'viterbi' or 'greedy'")
         if self.smoother not in ("boundary", "mlpg"):
             raise SynthesisError(f"smoother={self.smoother!r} must be 'boundary' or 'mlpg'")
-        seed = self.seed
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+        object.__setattr__(self, "seed", check_seed(self.seed))
 
 
 class LaughStream:
@@ -112,7 +110,7 @@ class LaughStream:
         seed: int = 0,
         idle: bool = True,
     ) -> None:
-        options = StreamOptions(fps, selection, smoother, int(seed), idle)
+        options = StreamOptions(fps, selection, smoother, seed, idle)
         self.options = options
         self.model = model
         self.request = with_prosody(request, seed=options.seed)

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from synthesis.errors import SynthesisError
-from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme, Prosody
+from synthesis.model import PROSODY_RATE, LaughRequest, Phoneme, Prosody, check_seed
 from synthesis.phonemes import VOICED
 from synthesis.voice.articulation import H_MAX_SECONDS, SILENT, is_h
 from synthesis.voice.voices import DEFAULT_VOICE, VOICES, VoiceName, voice_profile
@@ -123,7 +123,7 @@ def natural_prosody(
     phonemes = tuple(phonemes)
     if not phonemes:
         raise SynthesisError("natural_prosody needs at least one phoneme (got 0)")
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(check_seed(seed))
     bounds = np.concatenate([[0.0], np.cumsum([p.duration for p in phonemes])])
     n_frames = round(bounds[-1] * rate)
     times = np.arange(n_frames) / rate

@@ -24,7 +24,7 @@ import numpy as np
 from scipy import ndimage, signal
 
 from synthesis.errors import SynthesisError
-from synthesis.model import LaughRequest, Prosody
+from synthesis.model import LaughRequest, Prosody, check_seed
 from synthesis.voice.articulation import (
     ARTICULATIONS,
     ASPIRATION_DAMPING,
@@ -163,8 +163,7 @@ def _check_options(request: LaughRequest, sample_rate: int, seed: int) -> None:
         raise SynthesisError(
             f"sample_rate={sample_rate!r} must be in {MIN_SAMPLE_RATE}..{MAX_SAMPLE_RATE} Hz"
         )
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise SynthesisError(f"seed={seed!r} must be a non-negative integer")
+    check_seed(seed)
     if request.prosody is not None:
         pitch = request.prosody.pitch
         wrong = np.flatnonzero((pitch > 0) & ((pitch < MIN_F0) | (pitch > MAX_F0)))

@@ -48,3 +48,20 @@ def test_a_huge_duration_is_one_short_line() -> None:
     with pytest.raises(SynthesisError, match="longer than 600 s"):
         LaughRequest(tuple(Phoneme("a", 300.0) for _ in range(3)))
     assert MAX_REQUEST_SECONDS == 600.0
+
+
+@pytest.mark.parametrize(
+    ("command", "out"),
+    [("laugh-audio", "x.wav"), ("synth", "x.json"), ("render", "x.png")],
+)
+def test_a_negative_seed_is_one_line(tmp_path: Path, command: str, out: str) -> None:
+    laugh = tmp_path / "laugh.json"
+    laugh.write_text(json.dumps({"phonemes": [{"label": "a", "duration": 0.3}]}))
+    done = subprocess.run(
+        [LAUGHLAB, command, str(laugh), "--out", str(tmp_path / out), "--seed", "-1"],
+        check=False,
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    assert done.stderr == "laughlab: error: seed=-1 must be a non-negative integer\n"
