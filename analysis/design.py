@@ -104,3 +104,19 @@ POSTHOC_DESCRIPTIONS: Final[dict[str, str]] = {
     ),
 }
 """One sentence per post-hoc method, for the report's method statement."""
+
+PosthocGate = Literal["none", "anova"]
+POSTHOC_GATES: Final[tuple[PosthocGate, ...]] = ("none", "anova")
+"""When a pair may get a star: always (``none``), or only in items whose one-way RM-ANOVA is
+significant (``anova``: Greenhouse–Geisser p < .05), the paper's "post-hoc analysis on the
+significant results" — it holds the familywise false-positive rate of every method at or below
+5 % (docs/analysis.md, "Power")."""
+
+GATE_DESCRIPTIONS: Final[dict[str, str]] = {
+    "none": "every item's pairs, whatever its ANOVA",
+    "anova": (
+        "only in items whose repeated-measures ANOVA is significant "
+        "(Greenhouse–Geisser p < .05), as in the paper"
+    ),
+}
+"""One phrase per gate, for the report's method statement."""

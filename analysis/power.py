@@ -27,7 +27,15 @@ from scipy import stats
 
 from analysis.batch import TukeySurvival, batch_posthoc, batch_rm_anova, posthoc_df, tukey_survival
 from analysis.cases import MIN_PARTICIPANTS
-from analysis.design import CONDITIONS, ITEMS, PAIRS, POSTHOC_METHODS, PosthocMethod
+from analysis.design import (
+    CONDITIONS,
+    ITEMS,
+    PAIRS,
+    POSTHOC_GATES,
+    POSTHOC_METHODS,
+    PosthocGate,
+    PosthocMethod,
+)
 from analysis.errors import AnalysisError
 from analysis.power_model import RatingModel
 
@@ -95,6 +103,7 @@ class PowerAnalysis:
     posthoc_method: PosthocMethod
     seed: int
     items: dict[str, ItemPower]
+    gate: PosthocGate = "anova"
 
     def rate(self, counts: np.ndarray) -> np.ndarray:
         """Counts as proportions of the simulations."""
@@ -123,6 +132,7 @@ class _Chunk:
     method: PosthocMethod
     seed: int
     tukey: TukeySurvival | None
+    gate: PosthocGate
 
 
 def clopper_pearson(
@@ -151,8 +161,11 @@ def smallest_participants(
     return min(eligible, default=None)
 
 
-def check_options(participants: Sequence[int], simulations: int, posthoc: str) -> None:
-    """Raise :class:`AnalysisError` for sizes below 4, no simulations or an unknown method."""
+def check_options(
+    participants: Sequence[int], simulations: int, posthoc: str, gate: str = "anova"
+) -> None:
+    """Raise :class:`AnalysisError` for sizes below 4, no simulations, an unknown method or
+    gate."""
     if not participants:
         raise AnalysisError("participants: give at least one study size")
     small = [n for n in participants if n < MIN_PARTICIPANTS]
@@ -166,6 +179,8 @@ def check_options(participants: Sequence[int], simulations: int, posthoc: str) -
         raise AnalysisError(
             f"posthoc method {posthoc!r} is not one of {', '.join(POSTHOC_METHODS)}"
         )
+    if gate not in POSTHOC_GATES:
+        raise AnalysisError(f"posthoc gate {gate!r} is not one of {', '.join(POSTHOC_GATES)}")
 
 
 def simulate_power(
@@ -174,6 +189,7 @@ def simulate_power(
     participants: Sequence[int] = (8, 16, 24, 32, 48),
     simulations: int = 2000,
     posthoc: PosthocMethod = "tukey-mv",
+    gate: PosthocGate = "anova",
     seed: int = DEFAULT_SEED,
     workers: int = 1,
     progress: Callable[[int], None] | None = None,
@@ -191,6 +207,12 @@ def simulate_power(
         Simulated studies per size.
     posthoc : {"tukey-mv", "tukey-pooled", "holm", "tukey-independent"}
         The post-hoc method whose adjusted p makes Table 1's stars.
+    gate : {"anova", "none"}
+        ``"anova"`` (the default, the paper's procedure): a pair counts as significant only in
+        studies whose RM-ANOVA is significant (Greenhouse–Geisser p < .05), which holds the
+        familywise false-positive rate at or below 5 % for every method; ``"none"``: the stars
+        of ``laughlab analyze`` without ``--gate`` (with few participants ``tukey-mv`` then
+        exceeds 5 %; docs/analysis.md).
     seed : int
         The random seed; the counts depend on it and on nothing else.
     workers : int
@@ -201,7 +223,7 @@ def simulate_power(
         Called with the number of studies just finished, after each chunk.
     """
     participants = tuple(int(n) for n in participants)
-    check_options(participants, simulations, posthoc)
+    check_options(participants, simulations, posthoc, gate)
     if not models:
         raise AnalysisError("no items to simulate")
     if workers < 1:
@@ -210,7 +232,9 @@ def simulate_power(
     with _executor(workers) as executor:
         tukey = _tukey_tables(executor, posthoc, participants)
         tasks = [
-            _Chunk(ordered, n, index, min(CHUNK, simulations - start), posthoc, seed, tukey[n])
+            _Chunk(
+                ordered, n, index, min(CHUNK, simulations - start), posthoc, seed, tukey[n], gate
+            )
             for n in participants
             for index, start in enumerate(range(0, simulations, CHUNK))
         ]
@@ -225,7 +249,7 @@ def simulate_power(
         model.item: _item_power(model, np.stack([counts[n][row] for n in participants], axis=1))
         for row, model in enumerate(ordered)
     }
-    return PowerAnalysis(participants, simulations, posthoc, seed, items)
+    return PowerAnalysis(participants, simulations, posthoc, seed, items, gate)
 
 
 def _item_number(item: str) -> int:
@@ -286,9 +310,12 @@ def _run_chunk(task: _Chunk) -> np.ndarray:
         rng = np.random.default_rng(np.random.SeedSequence(task.seed, spawn_key=key))
         ratings = model.simulate(task.participants, task.count, rng)
         posthoc = batch_posthoc(ratings, task.method, tukey=task.tukey)
+        anova = batch_rm_anova(ratings).p_gg < SIGNIFICANCE
         significant = posthoc.p_adj < SIGNIFICANCE
+        if task.gate == "anova":
+            significant &= anova[:, np.newaxis]
         counts[row, 0] = np.count_nonzero(significant.any(axis=1))
-        counts[row, 1] = np.count_nonzero(batch_rm_anova(ratings).p_gg < SIGNIFICANCE)
+        counts[row, 1] = np.count_nonzero(anova)
         counts[row, 2 : 2 + len(PAIRS)] = np.sum(significant & (posthoc.diff > 0), axis=0)
         counts[row, 2 + len(PAIRS) :] = np.sum(significant & (posthoc.diff < 0), axis=0)
     return counts

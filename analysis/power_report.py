@@ -2,7 +2,8 @@
 
 The JSON document (docs/analysis.md, "Power")::
 
-    {"participants": [N, ...], "simulations": K, "posthoc_method": str, "seed": int,
+    {"participants": [N, ...], "simulations": K, "posthoc_method": str, "gate": str,
+     "seed": int,
      "significance": 0.05, "target_power": 0.8, "interval": {"method": "clopper-pearson",
      "confidence": 0.95},
      "items": {ITEM: {"means": {COND: float},
@@ -80,6 +81,7 @@ def power_to_json(analysis: PowerAnalysis) -> dict[str, object]:
         "participants": list(analysis.participants),
         "simulations": analysis.simulations,
         "posthoc_method": analysis.posthoc_method,
+        "gate": analysis.gate,
         "seed": analysis.seed,
         "significance": SIGNIFICANCE,
         "target_power": TARGET_POWER,
@@ -111,8 +113,10 @@ def power_text(analysis: PowerAnalysis) -> str:
         for result in analysis.items.values()
         for pair in result.pairs
     )
+    gated = " after a significant ANOVA" if analysis.gate == "anova" else ""
     lines.append(
-        f"{analysis.simulations} simulated studies per N, stars by {analysis.posthoc_method}; "
+        f"{analysis.simulations} simulated studies per N, stars by {analysis.posthoc_method}"
+        f"{gated} (laughlab analyze --posthoc {analysis.posthoc_method} --gate {analysis.gate}); "
         f"95% Monte-Carlo intervals at most {100 * widest:.1f} points wide (--json, power.csv)"
     )
     return "\n".join(lines) + "\n"
@@ -174,7 +178,8 @@ def plot_power(analysis: PowerAnalysis) -> Figure:
     figure.legend(handles=handles, loc="outside lower center", ncols=6, frameon=False, fontsize=9)
     figure.suptitle(
         f"Power of Table 1's cells by simulation ({analysis.simulations} studies per N, "
-        f"{analysis.posthoc_method}, 95% Monte-Carlo bands; dashed: 80%)",
+        f"{analysis.posthoc_method}{', ANOVA-gated' if analysis.gate == 'anova' else ''}, "
+        "95% Monte-Carlo bands; dashed: 80%)",
         fontsize=11,
     )
     return figure

@@ -11,7 +11,13 @@ from typing import Any
 
 import pandas as pd
 
-from analysis.design import ITEM_LABELS, PAIRS, POSTHOC_DESCRIPTIONS, POSTHOC_METHODS
+from analysis.design import (
+    GATE_DESCRIPTIONS,
+    ITEM_LABELS,
+    PAIRS,
+    POSTHOC_DESCRIPTIONS,
+    POSTHOC_METHODS,
+)
 from analysis.mixed_fit import MODEL_LABELS, MixedModels, disagreements
 from analysis.study import StudyAnalysis
 from analysis.table import cell_text, effect_text, to_html
@@ -70,7 +76,8 @@ def method_statement(study: StudyAnalysis) -> str:
         "2 (role) × 2 (expression) repeated-measures ANOVA as a supplement, and Friedman's rank "
         "test with Kendall's W.</p>\n"
         f"<p><strong>Table 1's stars come from the <code>{html.escape(method)}</code> post-hoc "
-        f"method:</strong> {html.escape(POSTHOC_DESCRIPTIONS[method])}. Each cell names the "
+        f"method:</strong> {html.escape(POSTHOC_DESCRIPTIONS[method])}; stars are given "
+        f"{html.escape(GATE_DESCRIPTIONS[study.table1.gate])}. Each cell names the "
         "condition with the higher mean; * p &lt; .05, ** p &lt; .01, *** p &lt; .001 "
         "(adjusted), n.s. otherwise. Because the answers are ordinal, the pairs were also "
         "compared by Wilcoxon signed-rank tests (zero differences dropped, Holm-adjusted); "

@@ -10,7 +10,15 @@ import pandas as pd
 
 from analysis.anova import factorial_anova_wide, friedman_wide, rm_anova_wide
 from analysis.cases import Exclusion, ItemRatings, item_ratings
-from analysis.design import CONDITIONS, ITEMS, POSTHOC_METHODS, TABLE1_COLUMNS, PosthocMethod
+from analysis.design import (
+    CONDITIONS,
+    ITEMS,
+    POSTHOC_GATES,
+    POSTHOC_METHODS,
+    TABLE1_COLUMNS,
+    PosthocGate,
+    PosthocMethod,
+)
 from analysis.effects import paired_effects_wide
 from analysis.errors import AnalysisError
 from analysis.mixed import require_stimulus
@@ -111,6 +119,7 @@ def analyze(
     posthoc: PosthocMethod = "tukey-mv",
     columns: Sequence[str] | None = None,
     mixed: bool = False,
+    gate: PosthocGate = "none",
 ) -> StudyAnalysis:
     """Analyse validated responses: every item, every post-hoc method, and Table 1.
 
@@ -136,6 +145,8 @@ def analyze(
         raise AnalysisError(
             f"posthoc method {posthoc!r} is not one of {', '.join(POSTHOC_METHODS)}"
         )
+    if gate not in POSTHOC_GATES:
+        raise AnalysisError(f"posthoc gate {gate!r} is not one of {', '.join(POSTHOC_GATES)}")
     if mixed:
         require_stimulus(responses)
     per_item = item_ratings(responses)
@@ -154,6 +165,11 @@ def analyze(
         columns=list(columns),
         method=posthoc,
         effects={item: result.effects for item, result in items.items()},
+        anova_p=(
+            {item: float(result.anova["p_gg"].iloc[0]) for item, result in items.items()}
+            if gate == "anova"
+            else None
+        ),
     )
     participants = tuple(sorted(responses["participant"].unique()))
     return StudyAnalysis(posthoc, items, participants, table)
@@ -197,6 +213,8 @@ def to_json_dict(study: StudyAnalysis) -> dict[str, object]:
         "items": items,
         "table1": {"columns": list(table.columns), "rows": rows},
     }
+    if table.gate != "none":
+        document["posthoc_gate"] = table.gate
     if study.mixed:
         document["mixed"] = {item: mixed_json(models) for item, models in study.mixed.items()}
     return document

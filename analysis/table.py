@@ -20,6 +20,8 @@ from analysis.design import ITEM_LABELS, PAIRS, POSTHOC_METHODS
 from analysis.errors import AnalysisError
 
 NOT_SIGNIFICANT = "n.s."
+SIGNIFICANCE = 0.05
+"""The ANOVA p below which a gated table shows the item's stars."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,6 +41,9 @@ class Table1:
     notes : tuple of tuple of str
         ``notes[row][column]``: the cell's effect size (``"d_z = 0.62 [0.18, 1.05]"``), shown
         on hover in the HTML table; empty when no effect sizes were given.
+    gate : str
+        :data:`analysis.design.POSTHOC_GATES`: ``"anova"`` when stars were given only in items
+        whose RM-ANOVA is significant.
     """
 
     columns: tuple[str, ...]
@@ -46,6 +51,7 @@ class Table1:
     cells: tuple[tuple[str, ...], ...]
     method: str
     notes: tuple[tuple[str, ...], ...] = ()
+    gate: str = "none"
 
     def __post_init__(self) -> None:
         for name, grid in (("cells", self.cells), ("notes", self.notes)):
@@ -72,6 +78,7 @@ def make_table1(
     columns: Sequence[str],
     method: str,
     effects: Mapping[str, pd.DataFrame] | None = None,
+    anova_p: Mapping[str, float] | None = None,
 ) -> Table1:
     """Table 1 from each item's post-hoc table (:data:`analysis.posthoc.POSTHOC_COLUMNS`).
 
@@ -85,6 +92,9 @@ def make_table1(
         The post-hoc method the tables come from, recorded with the table.
     effects : mapping of str to pd.DataFrame, optional
         Item → its pairs' Cohen's d_z (:data:`analysis.effects.EFFECT_COLUMNS`), for the notes.
+    anova_p : mapping of str to float, optional
+        Item → its RM-ANOVA's Greenhouse–Geisser p. Given, the table is gated: an item whose
+        p is not below .05 shows ``n.s.`` in every pair (:data:`analysis.design.POSTHOC_GATES`).
     """
     if method not in POSTHOC_METHODS:
         raise AnalysisError(f"posthoc method {method!r} is not one of {', '.join(POSTHOC_METHODS)}")
@@ -98,12 +108,17 @@ def make_table1(
         raise AnalysisError("Table 1 needs at least one column")
     pairs = tuple(f"{a}-{b}" for a, b in PAIRS)
     by_item = {item: _cells_by_pair(posthoc[item]) for item in columns}
+    if anova_p is not None:
+        for item in columns:
+            if not float(anova_p[item]) < SIGNIFICANCE:
+                by_item[item] = dict.fromkeys(by_item[item], NOT_SIGNIFICANT)
     cells = tuple(tuple(by_item[item][pair] for item in columns) for pair in pairs)
     notes: tuple[tuple[str, ...], ...] = ()
     if effects is not None:
         notes_by_item = {item: _notes_by_pair(effects[item]) for item in columns}
         notes = tuple(tuple(notes_by_item[item][pair] for item in columns) for pair in pairs)
-    return Table1(tuple(columns), pairs, cells, method, notes)
+    gate = "none" if anova_p is None else "anova"
+    return Table1(tuple(columns), pairs, cells, method, notes, gate)
 
 
 def _cells_by_pair(table: pd.DataFrame) -> dict[str, str]:

@@ -1,4 +1,4 @@
-"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--mixed] [--json]``: Table 1, report."""
+"""``laughlab analyze DATA --out DIR [--posthoc METHOD] [--gate G] [--mixed] [--json]``: Table 1."""
 
 from __future__ import annotations
 
@@ -14,6 +14,21 @@ if TYPE_CHECKING:
 
 POSTHOC_CHOICES = ("tukey-mv", "tukey-pooled", "holm", "tukey-independent")
 """The post-hoc methods of :mod:`analysis` (repeated here so that ``--help`` stays instant)."""
+
+GATE_CHOICES = ("none", "anova")
+""":data:`analysis.design.POSTHOC_GATES`, repeated for the same reason."""
+
+
+def add_gate_option(parser: argparse.ArgumentParser, *, default: str) -> None:
+    """``--gate none|anova``: whether a pair's star needs its item's ANOVA to be significant."""
+    parser.add_argument(
+        "--gate",
+        choices=GATE_CHOICES,
+        default=default,
+        help="'anova': stars only in items whose repeated-measures ANOVA is significant "
+        "(Greenhouse-Geisser p < .05), as in the paper; this holds the familywise "
+        f"false-positive rate at 5%% for every method; 'none': every item (default: {default})",
+    )
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -39,6 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default="tukey-mv",
         help="post-hoc method behind Table 1's stars (default: tukey-mv)",
     )
+    add_gate_option(parser, default="none")
     parser.add_argument(
         "--columns",
         help="Table 1's items, comma-separated (default: agent_liking,stiff,warm,boring,"
@@ -95,12 +111,18 @@ def run(args: argparse.Namespace) -> int:
         from analysis.mixed import require_stimulus
 
         require_stimulus(responses, source=str(args.data))
-    study = analyze(responses, posthoc=args.posthoc, columns=columns, mixed=args.mixed)
+    study = analyze(
+        responses, posthoc=args.posthoc, columns=columns, mixed=args.mixed, gate=args.gate
+    )
     written = write_private(study, args.out, source=args.data.name)
     if args.json:
         print(json.dumps(to_json_dict(study), allow_nan=False))
         return 0
     print(to_markdown(study.table1), end="")
-    print(f"stars: {study.posthoc_method}; {len(study.exclusions)} participant-item exclusion(s)")
+    gated = ", only in items with a significant ANOVA" if study.table1.gate == "anova" else ""
+    print(
+        f"stars: {study.posthoc_method}{gated}; "
+        f"{len(study.exclusions)} participant-item exclusion(s)"
+    )
     print(f"wrote {len(written)} files to {args.out}", file=sys.stderr)
     return 0

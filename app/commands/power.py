@@ -12,7 +12,7 @@ import os
 import sys
 from pathlib import Path
 
-from app.commands.analyze import POSTHOC_CHOICES
+from app.commands.analyze import POSTHOC_CHOICES, add_gate_option
 from app.errors import CommandError
 
 DEFAULT_PARTICIPANTS = "8,16,24,32,48"
@@ -49,6 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default="tukey-mv",
         help="post-hoc method behind the stars (default: tukey-mv)",
     )
+    add_gate_option(parser, default="anova")
     parser.add_argument("--seed", default="2014", help="random seed (default: 2014)")
     parser.add_argument(
         "--workers", help="processes to simulate in (default: one per available core)"
@@ -121,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
             participants=sizes,
             simulations=simulations,
             posthoc=args.posthoc,
+            gate=args.gate,
             seed=seed,
             workers=min(workers, tasks),
             progress=bar.update,

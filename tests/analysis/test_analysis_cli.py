@@ -48,6 +48,35 @@ def test_json_output(small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     assert document["table1"]["rows"][0]["pair"] == "SL-SS"
 
 
+def test_gate_anova_keeps_stars_only_where_the_anova_is_significant(
+    study_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # In the fixture study "spontaneous" has one tukey-mv pair at p < .05 although its
+    # RM-ANOVA is not significant (Greenhouse-Geisser p = .22): gated, its column is all n.s.
+    documents = {}
+    for gate in ("none", "anova"):
+        args = ["analyze", str(study_csv), "--out", str(tmp_path / gate), "--json"]
+        args += ["--columns", "spontaneous,warm,cold", "--gate", gate]
+        assert main(args) == 0
+        documents[gate] = json.loads(capsys.readouterr().out)
+    assert "posthoc_gate" not in documents["none"]
+    assert documents["anova"]["posthoc_gate"] == "anova"
+    items = documents["none"]["items"]
+    assert items["spontaneous"]["anova"]["p_gg"] > 0.05
+    assert any(row["p_adj"] < 0.05 for row in items["spontaneous"]["posthoc"])
+    assert items["warm"]["anova"]["p_gg"] < 0.05
+    assert items["cold"]["anova"]["p_gg"] < 0.05
+    ungated, gated = (documents[g]["table1"]["rows"] for g in ("none", "anova"))
+    assert any(row["cells"]["spontaneous"] != "n.s." for row in ungated)
+    for before, after in zip(ungated, gated, strict=True):
+        assert after["cells"]["spontaneous"] == "n.s."
+        assert after["cells"]["warm"] == before["cells"]["warm"]
+        assert after["cells"]["cold"] == before["cells"]["cold"]
+    assert documents["anova"]["items"] == items  # the p-values themselves are not gated
+    report = (tmp_path / "anova" / "report.html").read_text(encoding="utf-8")
+    assert "only in items whose repeated-measures ANOVA is significant" in report
+
+
 def test_columns_option(
     small_csv: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -101,8 +101,8 @@ def test_no_effect_pilot_has_no_direction(null_models: dict[str, RatingModel]) -
 
 # Familywise false-positive rate per item with no effect, 4000 studies per size: the 99 %
 # Clopper-Pearson interval's lower end is at most 5 % (within Monte-Carlo error).
-# tukey-pooled is exact here (the no-effect pilot is spherical: the interval holds 5 %), holm
-# and tukey-independent are conservative. The default, tukey-mv, is not: the next test.
+# Ungated, tukey-pooled is exact here (the no-effect pilot is spherical: the interval holds 5 %),
+# holm and tukey-independent are conservative, and tukey-mv is not (the test after next).
 @pytest.mark.parametrize(
     ("method", "participants"),
     [("holm", (8, 16, 48)), ("tukey-pooled", (8, 16, 48)), ("tukey-independent", (8, 16, 48))],
@@ -116,6 +116,7 @@ def test_no_effect_familywise_false_positives_at_most_5_percent(
         participants=participants,
         simulations=simulations,
         posthoc=method,  # type: ignore[arg-type]
+        gate="none",
         seed=17,
     )
     for item, power in result.items.items():
@@ -125,14 +126,40 @@ def test_no_effect_familywise_false_positives_at_most_5_percent(
             assert np.all(high >= 0.05), (item, result.rate(power.familywise))
 
 
-def test_tukey_mv_is_liberal_with_few_participants(null_models: dict[str, RatingModel]) -> None:
-    # Each pair's own error term with n − 1 df is not what the studentized range assumes (one
-    # error term for all pairs): with 8 participants tukey-mv's familywise rate is about 7 %
-    # (6.8–7.1 % at 20,000 studies of other no-effect models; normal data give 6.7 %), with
-    # 48 about 5.3 % (5.2–5.5 %). The command reports this rate per item; holm keeps it at or
-    # below 5 % at every N (the test above).
+def test_default_gated_tukey_mv_holds_5_percent(null_models: dict[str, RatingModel]) -> None:
+    # The command's default: tukey-mv stars only in studies whose RM-ANOVA is significant (the
+    # paper's procedure). With no effect, spherical (the pilot's ratings in all orders) or not
+    # (conditions with the same mean but sds from 0.6 to 1.6), the familywise rate stays at or
+    # below 5 %: gating makes it at most the ANOVA's own rate (measured 2.2-3.8 %).
+    same = dict.fromkeys(CONDITIONS, 3.5)
+    spread = dict(zip(CONDITIONS, (0.6, 1.0, 1.3, 1.6), strict=True))
+    one_wide = dict(zip(CONDITIONS, (0.8, 0.8, 0.8, 1.6), strict=True))
+    models = {
+        **null_models,
+        "funny": moments_model("funny", same, spread, 0.5),
+        "boring": moments_model("boring", same, one_wide, 0.2),
+    }
     simulations = 4000
-    result = simulate_power(null_models, participants=(8, 48), simulations=simulations, seed=17)
+    result = simulate_power(models, participants=(8, 16, 48), simulations=simulations, seed=17)
+    assert result.posthoc_method == "tukey-mv"
+    assert result.gate == "anova"
+    for item, power in result.items.items():
+        low, _ = clopper_pearson(power.familywise, simulations, confidence=0.99).T
+        assert np.all(low <= 0.05), (item, result.rate(power.familywise))
+        assert np.all(power.familywise <= power.anova), item
+
+
+def test_ungated_tukey_mv_is_liberal_with_few_participants(
+    null_models: dict[str, RatingModel],
+) -> None:
+    # Each pair's own error term with n − 1 df is not what the studentized range assumes (one
+    # error term for all pairs): with 8 participants ungated tukey-mv's familywise rate is about
+    # 7 % (6.8–7.1 % at 20,000 studies of other no-effect models; normal data give 6.7 %), with
+    # 48 about 5.3 % (5.2–5.5 %). This is why the command gates by default.
+    simulations = 4000
+    result = simulate_power(
+        null_models, participants=(8, 48), simulations=simulations, gate="none", seed=17
+    )
     for item, power in result.items.items():
         low, high = clopper_pearson(power.familywise, simulations, confidence=0.99).T
         assert low[0] > 0.05, (item, result.rate(power.familywise))

@@ -31,6 +31,7 @@ def test_json_document_and_files(
         "participants",
         "simulations",
         "posthoc_method",
+        "gate",
         "seed",
         "significance",
         "target_power",
@@ -41,6 +42,7 @@ def test_json_document_and_files(
     assert document["participants"] == [8, 16]
     assert document["simulations"] == 200
     assert document["posthoc_method"] == "tukey-mv"
+    assert document["gate"] == "anova"
     assert document["interval"] == {"method": "clopper-pearson", "confidence": 0.95}
     assert list(document["items"]) == list(ITEMS)
     warm = document["items"]["warm"]
