@@ -11,15 +11,15 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import cast
 
 from experiment._toml import Table
+from experiment.agent_style import AgentStyleName, style_and_voice
 from experiment.design import CONDITIONS, ITEMS, Condition, Role
 from experiment.digests import file_sha256
 from experiment.errors import ExperimentError
 from experiment.ids import check_participant_id, shown
 from experiment.orders import ALTERNATING_ORDERS, check_order
-from synthesis.voice.voices import VOICES, VoiceName
+from synthesis.voice.voices import VoiceName
 
 LAUGHS = Path(__file__).resolve().parents[1] / "assets" / "laughs"
 """The shipped reaction laughs (``reaction-short.json``, ``reaction-long.json``)."""
@@ -104,6 +104,7 @@ class AgentConfig:
     speaks_laugh: Path = LAUGHS / "reaction-short.json"
     listens_laugh: Path = LAUGHS / "reaction-long.json"
     smile_s: float = 2.5
+    style: AgentStyleName = "female"
     laugh_voice: VoiceName = "female"
     speaks_laugh_sha256: str = ""
     listens_laugh_sha256: str = ""
@@ -379,7 +380,7 @@ def _listener(table: Table) -> ListenerConfig:
 
 
 def _agent(table: Table, base: Path) -> AgentConfig:
-    default = AgentConfig()
+    default, (style, voice) = AgentConfig(), style_and_voice(table)
     config = AgentConfig(
         riddle_pause_s=table.number("riddle_pause_s", default.riddle_pause_s, low=0.0, high=30.0),
         reaction_delay_s=table.number(
@@ -388,9 +389,8 @@ def _agent(table: Table, base: Path) -> AgentConfig:
         speaks_laugh=table.path("speaks_laugh", base=base) or default.speaks_laugh,
         listens_laugh=table.path("listens_laugh", base=base) or default.listens_laugh,
         smile_s=table.number("smile_s", default.smile_s, positive=True, high=60.0),
-        laugh_voice=cast(
-            VoiceName, table.choice("laugh_voice", tuple(VOICES), default.laugh_voice)
-        ),
+        style=style,
+        laugh_voice=voice,
     )
     for key in ("speaks_laugh", "listens_laugh"):
         laugh = getattr(config, key)

@@ -18,9 +18,15 @@ def _neck_centre_z(y: np.ndarray) -> np.ndarray:
     return -0.022 + 0.2 * (y - 1.42)
 
 
+def neck_scale(style: Style, y: np.ndarray) -> np.ndarray:
+    """Factor on the neck's radii at height ``y``: the style's, down to where the neck enters
+    the top (the neck's base stays inside every torso)."""
+    return 1.0 + (style.neck - 1.0) * smoothstep(1.47, 1.53, y)
+
+
 def build_neck(style: Style) -> Part:
     def surface(u: np.ndarray, y: np.ndarray) -> np.ndarray:
-        rx, rz = NECK_RADII
+        rx, rz = (neck_scale(style, y) * r for r in NECK_RADII)
         # narrower where it enters the head, so it stays inside the jaw's curve
         taper = 1.0 - 0.05 * smoothstep(1.44, 1.53, y) - 0.12 * smoothstep(1.54, 1.585, y)
         return np.stack([rx * taper * np.sin(u), y, _neck_centre_z(y) + rz * taper * np.cos(u)], -1)
@@ -48,9 +54,17 @@ _PROFILE = PchipInterpolator(np.array(_TORSO)[:, 0], np.array(_TORSO)[:, 1:])
 TORSO_TOP = _TORSO[-1][0]
 
 
-def _torso_section(u: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Torso surface at longitude ``u`` (0 = front) and height ``y``."""
+def _shoulder_share(y: np.ndarray) -> np.ndarray:
+    """How much of a style's broader shoulders applies at height ``y``: the chest and shoulders,
+    not the waist nor the neck's base."""
+    return smoothstep(1.2, 1.38, y) * smoothstep(1.51, 1.47, y)
+
+
+def _torso_section(u: np.ndarray, y: np.ndarray, shoulders: float = 1.0) -> np.ndarray:
+    """Torso surface at longitude ``u`` (0 = front) and height ``y``, the shoulders' width
+    times ``shoulders``."""
     width, depth, z_centre = np.moveaxis(_PROFILE(np.clip(y, 1.08, TORSO_TOP)), -1, 0)
+    width = width * (1.0 + (shoulders - 1.0) * _shoulder_share(y))
     # a soft rounded rectangle: fuller than an ellipse, without corners
     power = 0.85
     sx = np.sign(np.sin(u)) * np.abs(np.sin(u)) ** power
@@ -66,7 +80,9 @@ def _torso_section(u: np.ndarray, y: np.ndarray) -> np.ndarray:
 def build_torso(style: Style) -> Part:
     rows = np.concatenate([np.linspace(1.08, 1.35, 7)[:-1], np.linspace(1.35, TORSO_TOP, 14)])
     part = grid_part(
-        _torso_section, np.linspace(-np.pi, np.pi, 41)[:-1], rows[::-1],
+        lambda u, y: _torso_section(u, y, style.shoulders),
+        np.linspace(-np.pi, np.pi, 41)[:-1],
+        rows[::-1],
         color=style.top, material=Material.CLOTH, joint=0, wrap=True,
     )  # fmt: skip
     _skin_torso(part)
@@ -93,7 +109,9 @@ def _skin_torso(part: Part) -> None:
 def build_arm(side: str, style: Style) -> Part:
     """An upper arm in a short sleeve, from the shoulder cap to just above the elbow."""
     sign = 1.0 if side == "l" else -1.0
-    top = REST_POSITIONS[JOINT_INDEX[f"{side}_shoulder"]]
+    top = REST_POSITIONS[JOINT_INDEX[f"{side}_shoulder"]].copy()
+    # broader shoulders carry the arms out with them (the joints stay: same rig)
+    top[0] *= 1.0 + (style.shoulders - 1.0) * 0.92
 
     def surface(u: np.ndarray, t: np.ndarray) -> np.ndarray:
         radius = 0.048 - 0.01 * t + 0.005 * np.sin(np.pi * np.clip(t * 1.6, 0, 1))
@@ -120,7 +138,7 @@ def build_arm(side: str, style: Style) -> Part:
 
 def build_collar(style: Style) -> Part:
     """The ribbed crew neckline where the neck leaves the top."""
-    rx, rz = NECK_RADII
+    rx, rz = (neck_scale(style, np.array(TORSO_TOP)) * r for r in NECK_RADII)
 
     def surface(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         tube = 0.0055

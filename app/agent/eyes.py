@@ -121,6 +121,10 @@ def build_lid(side: str, *, upper: bool, style: Style) -> Part:
     return Part(positions, triangles, colors, Material.SKIN, joints, weights, occlusion=occlusion)
 
 
+LASH_LENGTH: Final[dict[str, float]] = {"female": 0.0036, "male": 0.0027}
+"""Length of the upper lashes at their longest (m), by style."""
+
+
 def build_lashes(side: str, style: Style) -> Part:
     """Upper lashes: a dark fringe that leaves the lid's edge forwards and curls up."""
     centre = eye_centre(side)
@@ -129,8 +133,10 @@ def build_lashes(side: str, style: Style) -> Part:
     outward = edge - centre
     outward /= np.linalg.norm(outward, axis=1, keepdims=True)
     across = np.linspace(-1.0, 1.0, len(edge))
+    # longest towards the outer corner; a female's lashes longer, so they read at 1280×720
+    longest = LASH_LENGTH[style.name]
     length = (
-        0.0024 * (1.0 - np.abs(across) ** 3) * (1.0 + 0.25 * (across * (1 if side == "l" else -1)))
+        longest * (1.0 - np.abs(across) ** 3) * (1.0 + 0.3 * (across * (1 if side == "l" else -1)))
     )
     up = np.array([0.0, 1.0, 0.0])
     rows = [edge - 0.0004 * outward]
@@ -153,13 +159,23 @@ def build_lashes(side: str, style: Style) -> Part:
 def build_brow(side: str, style: Style) -> Part:
     """An eyebrow lying on the skin, thick at its head and tapering to its tail."""
     sign = 1.0 if side == "l" else -1.0
-    along = np.linspace(0.0, 1.0, 22)
+    along = np.linspace(0.0, 1.0, 34)
     across = np.linspace(-1.0, 1.0, 5)
     x = sign * (0.0125 + 0.045 * along)
-    # a soft, gently arched brow: friendly rather than stern or surprised
-    centre_y = 1.6885 + 0.0045 * np.sin(np.pi * np.clip(along / 1.25, 0, 1)) ** 1.2 - 0.002 * along
-    height = (0.0036 * (1 - along) + 0.0014 * along) * (
-        1 - (1 - smoothstep(0.0, 0.12, along)) * 0.4
+    # a soft, gently arched brow: friendly rather than stern or surprised; a heavier brow
+    # is straighter and sits a little lower
+    heavier = style.brow_weight - 1.0
+    arch = 0.0045 - 0.004 * heavier
+    centre_y = (
+        1.6885
+        - 0.001 * heavier
+        + arch * np.sin(np.pi * np.clip(along / 1.25, 0, 1)) ** 1.2
+        - 0.002 * along
+    )
+    height = (
+        style.brow_weight
+        * (0.0041 * (1 - along) + 0.0017 * along)
+        * (1 - (1 - smoothstep(0.0, 0.12, along)) * 0.4)
     )
     xx = np.broadcast_to(x, (len(across), len(along)))
     yy = (
@@ -180,7 +196,9 @@ def build_brow(side: str, style: Style) -> Part:
     joints[:, 0] = JOINT_INDEX["skullbase"]
     weights = np.zeros((n, 4))
     weights[:, 0] = 1.0
-    fade = 1.0 - 0.35 * (np.abs(across[:, None]) ** 2) * np.ones_like(along)[None, :]
+    # hairs: darker strokes along the brow, and a softer, skin-tinted edge
+    strokes = 0.12 * np.sin(along[None, :] * 97.0 + across[:, None] * 2.3) ** 2
+    fade = 1.0 - 0.4 * (np.abs(across[:, None]) ** 2) - strokes
     colors = np.asarray(style.brows) * fade.reshape(-1, 1) + (1 - fade.reshape(-1, 1)) * np.asarray(
         style.skin
     )

@@ -134,7 +134,11 @@ def _secondaries() -> dict[str, tuple[Secondary, ...]]:
         # the skin beside and below the corners rises with them, curving the mouth's outline
         Secondary(CORNER_X, landmarks.MOUTH_Y - 0.006, (0.1, 1.0, -0.1), 0.011, 0.011, 0.0, 0.35),
     )
-    cheek = (Secondary(0.034, 1.645, (0.0, 0.5, 1.0), 0.016, 0.008, 0.0, 0.25),)
+    cheek = (
+        Secondary(0.034, 1.645, (0.0, 0.5, 1.0), 0.016, 0.008, 0.0, 0.25),
+        # the skin at the eye's outer corner bunches up with the cheek (the crow's feet)
+        Secondary(0.054, 1.653, (0.2, 1.0, 0.3), 0.011, 0.008, 0.5, 0.3),
+    )
     left = {
         "raise_l_cornerlip": smile,
         "raise_l_cornerlip_o": smile,

@@ -1,4 +1,4 @@
-"""Hair: a soft chin-length bob with a side-swept fringe, a shell around the skull.
+"""Hair: a soft chin-length bob with a side-swept fringe, cut in two layers around the skull.
 
 Each row of the shell is a ring around the skull at one height; below the widest part of the
 head the hair falls straight down rather than following the skull in. The ring leaves a gap for
@@ -79,30 +79,87 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
     return point
 
 
-def build_hair(style: Style) -> Part:
-    """The hair shell, skinned to the skull."""
+def build_hair(style: Style) -> list[tuple[str, Part]]:
+    """The bob as named parts, skinned to the skull: its underlayer and its top layer."""
+    return [("hair", _bob_shell(style)), ("hair_layer", _bob_layer(style))]
+
+
+def _bob_shell(style: Style) -> Part:
+    """The bob's underlayer, from the crown to its ends at the jaw."""
     top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
     crown_rows = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
     rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 26)])
     u = np.linspace(0.0, 1.0, 57)
     grid = _ring(rows[:, None], u[None, :])
-    # the crown closes in one point, with the normal straight up (no hole, no dark speck)
+    shade = 1 - 0.22 * smoothstep(1.65, BOTTOM_Y, rows)[:, None] * np.ones_like(u)
+    occlusion = 0.6 + 0.4 * smoothstep(BOTTOM_Y, 1.64, rows)[:, None] * np.ones_like(u)
+    return hair_part(style, grid, shade * _strands(u, seed=7), occlusion)
+
+
+LAYER_LIFT = 0.0028
+"""How far the bob's top layer lies outside its underlayer (m)."""
+
+
+def _bob_layer(style: Style) -> Part:
+    """The top layer: from the crown over the underlayer, ending in locks above its ends, so
+    the bob reads as cut in layers rather than as one helmet."""
+    u = np.linspace(0.0, 1.0, 97)
+    # locks: each ends in a rounded point, their lengths varying around the head
+    lock = np.abs(np.sin(u * np.pi * 13.0)) ** 0.6
+    ends = 1.618 + 0.016 * (1 - lock) + 0.006 * np.sin(u * 37.0)
+    top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
+    crown = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
+    t = np.linspace(0.0, 1.0, 18)[:, None]
+    rows = np.concatenate([crown[:, None] * np.ones_like(u), 1.74 + t * (ends - 1.74)])
+    grid = _ring(rows, u[None, :])
+    centre = np.stack(
+        [np.zeros_like(rows), grid[..., 1], np.full_like(rows, landmarks.HEAD_Z0)], -1
+    )
+    outward = grid - centre
+    outward /= np.maximum(np.linalg.norm(outward, axis=-1, keepdims=True), 1e-9)
+    # the lock's tip lies on the underlayer, so no edge floats in the air
+    along = np.concatenate([np.zeros((len(crown), 1)), t]) * np.ones_like(u)
+    grid = grid + (LAYER_LIFT * (1 - smoothstep(0.75, 1.0, along)))[..., None] * outward
+    shade = 1.06 - 0.1 * along
+    occlusion = 1.0 - 0.25 * smoothstep(0.8, 1.0, along)
+    return hair_part(style, grid, shade * _strands(u, seed=11), occlusion)
+
+
+def _strands(u: np.ndarray, *, seed: int) -> np.ndarray:
+    """Brightness of the strands around the head [shape=(1, C)]."""
+    rng = np.random.default_rng(seed)
+    return (1.0 + 0.1 * np.sin(u * 151.0) + 0.05 * rng.standard_normal(len(u)))[None, :]
+
+
+def hair_part(style: Style, grid: np.ndarray, shade: np.ndarray, occlusion: np.ndarray) -> Part:
+    """A hair shell from its grid [shape=(R, C, 3)] (first row at the crown, columns around the
+    head), brightness and occlusion [shape=(R, C)]; the crown closes in one point with its
+    normal straight up, and where the first and last columns meet they share their normals."""
+    grid = grid.copy()
     grid[0] = grid[1].mean(axis=0)
+    n_rows, n_cols = grid.shape[:2]
     positions = grid.reshape(-1, 3)
-    triangles = grid_triangles(len(rows), len(u))
-    rng = np.random.default_rng(7)
-    strands = 1.0 + 0.1 * np.sin(u * 151.0)[None, :] * np.ones((len(rows), 1))
-    strands += 0.05 * rng.standard_normal((1, len(u)))
-    shade = strands * (1 - 0.22 * smoothstep(1.65, BOTTOM_Y, rows))[:, None]
+    triangles = grid_triangles(n_rows, n_cols)
     colors = np.asarray(style.hair) * shade.reshape(-1, 1)
     n = len(positions)
     joints = np.zeros((n, 4), dtype=np.int32)
     joints[:, 0] = JOINT_INDEX["skullbase"]
     weights = np.zeros((n, 4))
     weights[:, 0] = 1.0
-    occlusion = (0.6 + 0.4 * smoothstep(BOTTOM_Y, 1.64, rows)[:, None] * np.ones_like(u)).reshape(
-        -1
+    part = Part(
+        positions,
+        triangles,
+        colors,
+        Material.HAIR,
+        joints,
+        weights,
+        occlusion=occlusion.reshape(-1),
     )
-    part = Part(positions, triangles, colors, Material.HAIR, joints, weights, occlusion=occlusion)
-    part.normals[: len(u)] = (0.0, 1.0, 0.0)
+    normals = part.normals.reshape(n_rows, n_cols, 3)
+    meeting = np.linalg.norm(grid[:, 0] - grid[:, -1], axis=-1) < 1e-6
+    shared = normals[meeting, 0] + normals[meeting, -1]
+    shared /= np.maximum(np.linalg.norm(shared, axis=-1, keepdims=True), 1e-9)
+    normals[meeting, 0] = normals[meeting, -1] = shared
+    normals[0] = (0.0, 1.0, 0.0)
+    part.normals = normals.reshape(-1, 3)
     return part

@@ -8,9 +8,12 @@ jaw shows lip thickness rather than a paper edge.
 
 from __future__ import annotations
 
+from typing import Final
+
 import numpy as np
 
 from app.agent import landmarks
+from app.agent.hair_short import under_short_hair
 from app.agent.mesh import Material, Part, grid_triangles, smoothstep
 from app.agent.skeleton import JOINT_INDEX
 from app.agent.style import Style
@@ -64,7 +67,7 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     """
     rows, columns = head_rows(), head_columns()
     theta, y = np.meshgrid(columns, rows)
-    grid = landmarks.skin_point(theta, y)
+    grid = widen_jaw(landmarks.skin_point(theta, y), style.jaw)
     n_rows, n_cols = theta.shape
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(n_rows, n_cols, wrap=True)
@@ -79,7 +82,7 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     )
     lower = np.concatenate([[upper[0]], duplicate, [upper[-1]]])
     positions, triangles, inner = _add_inner_lips(positions, triangles, upper, lower)
-    triangles = triangles[~_under_hair(positions, triangles)]
+    triangles = triangles[~_under_hair(positions, triangles, style)]
     part = _skin_part(style, positions, triangles, inner)
     lower_tag = _lower_tag(positions, len(grid.reshape(-1, 3)), duplicate, inner)
     part.joints[:, 0] = JOINT_INDEX["skullbase"]
@@ -88,6 +91,29 @@ def build_head(style: Style) -> tuple[Part, dict[str, np.ndarray]]:
     part.weights[:, 1] = 1.0 - part.weights[:, 0]
     tags = {"lower": lower_tag, "outer": _outer_tag(positions, inner)}
     return part, tags | {"inner_lip": (inner != 0).astype(float)}
+
+
+def widen_jaw(points: np.ndarray, amount: float) -> np.ndarray:
+    """``points`` [shape=(..., 3)] with the jaw and chin ``amount`` (m) wider on each side.
+
+    The mouth, the nose and everything from the cheekbones up stay where they are, so the FAP
+    regions and the lips' borders hold for every jaw.
+    """
+    if amount == 0.0:
+        return points
+    x, y = points[..., 0], points[..., 1]
+    sideways = smoothstep(0.026, 0.062, np.abs(x)) * smoothstep(1.628, 1.578, y)
+    widened = points.copy()
+    widened[..., 0] += np.sign(x) * amount * sideways
+    # a squarer chin: the lower face a little fuller in front of the jaw's corners
+    widened[..., 2] += (
+        0.35
+        * amount
+        * smoothstep(0.03, 0.055, np.abs(x))
+        * smoothstep(1.6, 1.56, y)
+        * smoothstep(-0.02, 0.03, points[..., 2])
+    )
+    return widened
 
 
 def _outer_tag(positions: np.ndarray, inner: np.ndarray) -> np.ndarray:
@@ -101,12 +127,15 @@ def _outer_tag(positions: np.ndarray, inner: np.ndarray) -> np.ndarray:
     return tag
 
 
-def _under_hair(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+def _under_hair(positions: np.ndarray, triangles: np.ndarray, style: Style) -> np.ndarray:
     """Triangles [shape=(M,)] that the hair always hides (it moves with the skull): the crown,
-    and the back of the head above the nape."""
+    and for the bob the back of the head above the nape, for the short cut all skin a
+    centimetre above its hairline."""
+    if style.hair_cut == "short":
+        return under_short_hair(positions)[triangles].all(axis=1)
     x, y, z = positions[triangles].mean(axis=1).T
-    behind = np.abs(np.arctan2(x, z - landmarks.HEAD_Z0)) > 1.9
-    return (y > 1.748) | (behind & (y > 1.62))
+    theta = np.arctan2(x, z - landmarks.HEAD_Z0)
+    return (y > 1.748) | ((np.abs(theta) > 1.9) & (y > 1.62))
 
 
 def _split_mouth(
@@ -193,6 +222,28 @@ def _jaw_weight(positions: np.ndarray, lower: np.ndarray) -> np.ndarray:
     return below * forward
 
 
+STUBBLE_SHADE: Final[np.ndarray] = np.array([0.26, 0.24, 0.19])
+"""How much a full stubble darkens the skin's red, green and blue: a cool, grey-blue shadow."""
+
+
+def _stubble(positions: np.ndarray) -> np.ndarray:
+    """Where a beard grows [shape=(N,)] in [0, 1]: the upper lip, chin, jaw and under the jaw,
+    up the cheeks to the sideburns."""
+    x, y, z = positions.T
+    ax = np.abs(x)
+    # from the nose's base down, and up the sides of the face to the sideburns
+    top = (
+        1.6115
+        + 0.03 * smoothstep(0.03, 0.068, ax)
+        - 0.012 * smoothstep(0.018, 0.04, ax) * (1 - smoothstep(0.05, 0.068, ax))
+    )
+    beard = smoothstep(top + 0.004, top - 0.006, y)
+    # none on the lips' red (the shader draws it) nor on the apples of the cheeks
+    beard *= 1.0 - 0.8 * np.exp(-(((ax - 0.036) / 0.012) ** 2) - ((y - 1.612) / 0.01) ** 2)
+    beard *= smoothstep(-0.035, 0.0, z) * smoothstep(1.535, 1.55, y)
+    return beard
+
+
 def _skin_part(
     style: Style, positions: np.ndarray, triangles: np.ndarray, inner: np.ndarray
 ) -> Part:
@@ -201,7 +252,8 @@ def _skin_part(
     blush = np.asarray(style.blush, dtype=float)
     cheeks = np.exp(-(((np.abs(x) - 0.036) / 0.017) ** 2) - ((y - 1.626) / 0.016) ** 2)
     cheeks *= smoothstep(0.02, 0.06, z)
-    colors = skin + 0.55 * cheeks[:, None] * (blush - skin)
+    colors = skin + 0.65 * cheeks[:, None] * (blush - skin)
+    colors = colors * (1.0 - style.stubble * _stubble(positions)[:, None] * STUBBLE_SHADE)
     nostrils = np.exp(-(((np.abs(x) - 0.0062) / 0.0028) ** 2) - ((y - 1.6152) / 0.0017) ** 2)
     occlusion = 1.0 - 0.75 * nostrils * smoothstep(0.08, 0.095, z)
     # the light reaches neither into the nostrils nor the creases around the nose's wings:

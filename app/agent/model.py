@@ -7,10 +7,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from app.agent import body, eyes, faps, hair, head, mouth
+from app.agent import body, ears, eyes, faps, hair, hair_short, head, mouth
 from app.agent.mesh import Mesh, Part, merge
 from app.agent.skeleton import JOINT_INDEX
-from app.agent.style import Style
+from app.agent.style import Style, style_named
+from experiment.agent_style import AgentStyleName
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,13 +49,21 @@ CORNER_SHADING = 0.35
 smile stay soft, with no dark creases beside the corners of a laugh."""
 
 
+def _hair(style: Style) -> list[tuple[str, Part]]:
+    """The hair of the style's cut; the short cut leaves the ears free, the bob covers them."""
+    if style.hair_cut == "short":
+        ear_parts = [(f"{side}_ear", ears.build_ear(side, style)) for side in ("l", "r")]
+        return [("hair", hair_short.build_short_hair(style)), *ear_parts]
+    return hair.build_hair(style)
+
+
 def _parts(style: Style) -> tuple[list[tuple[str, Part]], dict[str, np.ndarray]]:
     skin, tags = head.build_head(style)
     parts = [
         ("head", skin),
         ("l_brow", eyes.build_brow("l", style)),
         ("r_brow", eyes.build_brow("r", style)),
-        ("hair", hair.build_hair(style)),
+        *_hair(style),
         ("neck", body.build_neck(style)),
         ("torso", body.build_torso(style)),
         ("collar", body.build_collar(style)),
@@ -76,8 +85,11 @@ def _parts(style: Style) -> tuple[list[tuple[str, Part]], dict[str, np.ndarray]]
     return parts, {"lower": tags["lower"], "outer": tags["outer"], "jaw": jaw}
 
 
-def build_agent(style: Style | None = None) -> AgentModel:
-    """Generate the agent's geometry and deformation basis (about a second; cached per style)."""
+def build_agent(style: Style | AgentStyleName | None = None) -> AgentModel:
+    """Generate the agent's geometry and deformation basis (about a second; cached per style):
+    of ``style``, a shipped style's name (``"female"``, ``"male"``) or the default female."""
+    if isinstance(style, str):
+        style = style_named(style)
     return _build(style or Style())
 
 

@@ -72,9 +72,12 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
         :, None
     ] * np.asarray(style.gums)
     back = np.tile(np.abs(angle), len(profile))
-    # the lips shade the teeth from every light, and the back teeth lie in the mouth's shadow
-    occlusion = 1.0 - 0.65 * smoothstep(0.3, 1.0, back)
-    colors *= (0.8 - 0.45 * smoothstep(0.25, 0.9, back))[:, None]
+    # The lips shade the teeth from every light, and the back teeth lie in the mouth's shadow:
+    # warm, the mouth's own dark red, never grey where a wide laugh shows them past the corners.
+    occlusion = 1.0 - 0.5 * smoothstep(0.3, 1.0, back)
+    colors *= (0.85 - 0.2 * smoothstep(0.25, 0.8, back))[:, None]
+    shadow = smoothstep(0.45, 0.95, back)[:, None]
+    colors = (1 - shadow) * colors + shadow * 0.55 * np.asarray(style.mouth)
     n = len(positions)
     part = Part(
         positions, triangles, colors, Material.TEETH,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.commands.render import add_performance_options, parse_size
+from app.commands.render import add_performance_options, parse_size, performance_voice
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -39,9 +39,9 @@ def run(args: argparse.Namespace) -> int:
     from app.render.window import Window, WindowOptions, play
 
     performance = load_playable(
-        args.input, model=args.model, seed=args.seed, voice=args.voice, room=args.room
+        args.input, model=args.model, seed=args.seed, voice=performance_voice(args), room=args.room
     )
-    model = build_agent()
+    model = build_agent(args.agent)
     track = PoseTrack(model, performance.animation)
     window = Window(model, WindowOptions(size=size, fullscreen=args.fullscreen))
     sound = None if args.mute else performance.sound

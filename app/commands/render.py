@@ -1,12 +1,15 @@
-"""``laughlab render INPUT --out OUT.mp4|.png [--size WxH]``: the agent rendered offscreen."""
+"""``laughlab render INPUT --out OUT.mp4|.png [--size WxH] [--agent female|male]``: the agent
+rendered offscreen."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from app.errors import CommandError
+from experiment.agent_style import AGENT_STYLES, DEFAULT_STYLE
+from synthesis.voice.voices import VoiceName
 
 if TYPE_CHECKING:
     from app.agent.pose import PoseTrack
@@ -63,6 +66,20 @@ def add_performance_options(parser: argparse.ArgumentParser) -> None:
         "--seed", type=int, default=0, help="seed of the laugh's contour, voice and motion noise"
     )
     add_voice_options(parser)
+    parser.add_argument(
+        "--agent",
+        choices=AGENT_STYLES,
+        default=DEFAULT_STYLE,
+        help="the agent's look (default female); a laugh request's voice follows it unless "
+        "--voice is given",
+    )
+    # unset, the laughter voice is the agent's (see performance_voice)
+    parser.set_defaults(voice=None)
+
+
+def performance_voice(args: argparse.Namespace) -> VoiceName:
+    """The laughter voice of a render or play: ``--voice``, else the one of ``--agent``."""
+    return cast(VoiceName, args.voice or args.agent)
 
 
 def add_voice_options(parser: argparse.ArgumentParser, *, room: bool = True) -> None:
@@ -95,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     from app.render.inputs import load_playable
 
     performance = load_playable(
-        args.input, model=args.model, seed=args.seed, voice=args.voice, room=args.room
+        args.input, model=args.model, seed=args.seed, voice=performance_voice(args), room=args.room
     )
     if performance.animation.n_frames == 0:
         raise CommandError(f"{args.input}: the animation has no frames")
@@ -104,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     from app.render.camera import preset
     from app.render.offscreen import OffscreenRenderer
 
-    model = build_agent()
+    model = build_agent(args.agent)
     track = PoseTrack(model, performance.animation)
     renderer = OffscreenRenderer(model, size, samples=args.samples)
     camera = preset(args.view)

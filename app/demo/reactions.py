@@ -125,9 +125,11 @@ def render_reactions(model_path: Path, out: Path) -> tuple[Path, Path]:
 
     from app.agent.model import build_agent
     from app.agent.pose import PoseTrack
+    from app.demo.studies import STUDY
     from app.render.camera import preset
     from app.render.offscreen import OffscreenRenderer
     from app.render.video import write_mp4
+    from experiment.config import load_config
     from synthesis.bundle import load_model
     from synthesis.idle import IdleMotion
     from synthesis.timeline import compose
@@ -140,7 +142,7 @@ def render_reactions(model_path: Path, out: Path) -> tuple[Path, Path]:
     placements, audio, starts = _timeline(clips)
     total = sum(c.duration for c in clips)
     animation = compose(placements, fps=FPS, duration=total, idle=IdleMotion(7))
-    agent = build_agent()
+    agent = build_agent(load_config(STUDY).agent.style)  # the study's agent
     track = PoseTrack(agent, animation)
     renderer = OffscreenRenderer(agent, SIZE)
     camera = preset("front")

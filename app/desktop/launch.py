@@ -110,7 +110,7 @@ def _open(
     from app.desktop.sound import Sound
     from app.render.window import Window, WindowOptions
 
-    model = build_agent()
+    model = build_agent(config.agent.style)
     opened = StudyDatabase(database, study=config.name)
     setups: list[SetupState] = []
 

@@ -15,9 +15,10 @@ from typing import cast
 import moderngl
 import numpy as np
 
+from app.agent import eyes
 from app.agent.model import AgentModel
 from app.agent.pose import Pose
-from app.agent.skeleton import MAX_JOINTS
+from app.agent.skeleton import EYE_RADIUS, MAX_JOINTS
 from app.render import batches
 from app.render.camera import Camera
 from app.render.deform import FaceDeformation
@@ -25,6 +26,10 @@ from synthesis.resources import ASSETS
 
 BACKGROUND_ROWS = 24
 """Bands of the background gradient."""
+
+CROW_FEET: tuple[float, float] = (50.0, 190.0)
+"""Cheek raise (``lift_{l,r}_cheek``, FAPU) where the crow's feet begin to show and where
+they are deepest: a polite smile shows none, a laugh's apex all."""
 
 
 def _uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
@@ -51,6 +56,12 @@ def load_program(
     return ctx.program(
         vertex_shader=stage("VERTEX_SHADER"), fragment_shader=stage("FRAGMENT_SHADER")
     )
+
+
+def outer_eye_corner() -> tuple[float, float]:
+    """Rest (x, y) of the left eye's outer corner (m); the right one mirrors it."""
+    centre = eyes.eye_centre("l")
+    return (float(centre[0] + EYE_RADIUS * np.sin(eyes.CORNER)), float(centre[1]))
 
 
 @dataclass(frozen=True, slots=True)
@@ -102,6 +113,8 @@ class Renderer:
         self._vaos = {name: self._vertex_array(program) for name, program in self.programs.items()}
         self._empty_vao = ctx.vertex_array(self.background, [])
         self._backdrops: dict[tuple[int, int, bool], moderngl.Framebuffer] = {}
+        names = model.fap_names
+        self._cheeks = [names.index(f"lift_{side}_cheek") for side in "lr"]
         self._set_constants(lighting or Lighting())
 
     def _upload_static(self) -> tuple[moderngl.Buffer, moderngl.Buffer]:
@@ -147,6 +160,7 @@ class Renderer:
             "sclera_color": style.sclera,
             "lip_color": style.lips,
             "lip_specular": batches.LIP_SPECULAR,
+            "canthus": outer_eye_corner(),
         }
         for name in ("key_direction", "fill_direction", "rim_direction"):
             direction = np.asarray(getattr(lighting, name), dtype=float)
@@ -169,10 +183,16 @@ class Renderer:
         if flip_y:
             view_projection = np.diag([1.0, -1.0, 1.0, 1.0]) @ view_projection
         view_projection_bytes = view_projection.T.astype("f4").tobytes()
+        low, high = CROW_FEET
+        crinkle = tuple(
+            float(np.clip((pose.fap_values[k] - low) / (high - low), 0.0, 1.0))
+            for k in self._cheeks
+        )
         for program in self.programs.values():
             _uniform(program, "view_projection").write(view_projection_bytes)
             _uniform(program, "joint_matrices").write(joints)
             _set(program, "camera_position", camera.eye)
+        _set(self.programs["skin"], "crinkle", crinkle)
 
     def draw(self, pose: Pose, camera: Camera, *, aspect: float, flip_y: bool = False) -> None:
         """Draw the background and the agent in ``pose`` into the bound framebuffer.

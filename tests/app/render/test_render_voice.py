@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.commands.render import add_performance_options
+from app.commands.render import add_performance_options, performance_voice
 from app.render.inputs import load_playable
 from synthesis.resources import ASSETS
 
@@ -31,6 +31,11 @@ def test_the_options_parse_with_their_defaults() -> None:
     parser = argparse.ArgumentParser()
     add_performance_options(parser)
     defaults = parser.parse_args([])
-    assert (defaults.voice, defaults.room, defaults.seed) == ("female", "small", 0)
+    assert (performance_voice(defaults), defaults.room, defaults.seed) == ("female", "small", 0)
+    assert defaults.agent == "female"
     chosen = parser.parse_args(["--voice", "male", "--room", "none"])
-    assert (chosen.voice, chosen.room) == ("male", "none")
+    assert (performance_voice(chosen), chosen.room) == ("male", "none")
+    # the voice follows the agent's style unless --voice says otherwise
+    assert performance_voice(parser.parse_args(["--agent", "male"])) == "male"
+    mixed = parser.parse_args(["--agent", "male", "--voice", "female"])
+    assert (mixed.agent, performance_voice(mixed)) == ("male", "female")
