@@ -51,6 +51,7 @@ def run(quick: bool) -> dict[str, Any]:
 
     model = default_model()
     laughs = ten_second_laughs(3 if quick else 10)
+    model.headbrow.prepare_joins()  # as a live agent does when it loads its model
     realize(laughs[0], model)  # warm caches and imports
     factors: list[float] = []
     greedy_factors: list[float] = []

@@ -22,6 +22,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS
+from synthesis.headbrow.joins import JoinTable, join_table
 from synthesis.model import Track
 from synthesis.phonemes import PHONEMES
 
@@ -71,10 +72,6 @@ class ClassView:
     durations : np.ndarray [shape=(N,)]
     first, last : np.ndarray [shape=(N, 11)]
         Normalised first and last positions.
-    first_sq, last_sq : np.ndarray [shape=(N,)]
-        Their squared norms (for ‖a‖² + ‖b‖² − 2a·b).
-    first_ones : np.ndarray [shape=(N, 12)]
-        ``first`` with a column of ones appended (Viterbi folds a sum into its product).
     source : tuple of str
         The classes the candidates come from (differs from the label after a fallback).
     """
@@ -83,9 +80,6 @@ class ClassView:
     durations: np.ndarray
     first: np.ndarray
     last: np.ndarray
-    first_sq: np.ndarray
-    last_sq: np.ndarray
-    first_ones: np.ndarray
     source: tuple[str, ...]
 
 
@@ -127,6 +121,7 @@ class SegmentLibrary:
     last_normalized: np.ndarray = field(init=False, repr=False)
     intensity_slope: np.ndarray = field(init=False, repr=False)
     _views: dict[str, ClassView] = field(init=False, repr=False)
+    _joins: dict[tuple[str, str], JoinTable] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         frames, offsets, durations, labels, intensities, scales = _checked(
@@ -151,6 +146,7 @@ class SegmentLibrary:
             object.__setattr__(self, name, _readonly(value))
         # All 14 views up front: selection then only reads (no first-call latency, no races).
         object.__setattr__(self, "_views", {})
+        object.__setattr__(self, "_joins", {})
         for label in PHONEMES:
             self.view(label)
 
@@ -181,13 +177,27 @@ class SegmentLibrary:
                 durations=_readonly(self.durations[indices]),
                 first=_readonly(first),
                 last=_readonly(last),
-                first_sq=_readonly(np.einsum("ij,ij->i", first, first)),
-                last_sq=_readonly(np.einsum("ij,ij->i", last, last)),
-                first_ones=_readonly(np.hstack([first, np.ones((indices.size, 1))])),
                 source=source,
             )
             self._views[label] = cached
         return cached
+
+    def joins(self, previous: str, current: str) -> JoinTable:
+        """The continuity costs from the candidates of ``previous`` to those of ``current``
+        (:mod:`synthesis.headbrow.joins`), made on first use and kept with the library."""
+        key = (previous, current)
+        cached = self._joins.get(key)
+        if cached is None:
+            cached = join_table(self.view(previous).last, self.view(current).first)
+            self._joins[key] = cached
+        return cached
+
+    def prepare_joins(self) -> None:
+        """Make the join tables of every pair of classes now (about 0.3 s and 40 MB on the
+        default library), so that no live request waits for one."""
+        for previous in PHONEMES:
+            for current in PHONEMES:
+                self.joins(previous, current)
 
     def _resolve(self, label: str) -> tuple[np.ndarray, tuple[str, ...]]:
         own = np.flatnonzero(self.labels == label)

@@ -16,8 +16,9 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma, duration_cost
+from synthesis.headbrow.joins import best_predecessors
 from synthesis.headbrow.library import SegmentLibrary
-from synthesis.headbrow.select import DEFAULT_GAMMA, _best_predecessors
+from synthesis.headbrow.select import DEFAULT_GAMMA
 from synthesis.model import LaughRequest
 
 
@@ -44,6 +45,8 @@ class OnlineSelection:
             raise SynthesisError(f"online selection method {method!r} must be viterbi or greedy")
         self.method = method
         self._gamma = check_gamma(gamma)
+        self._library = library
+        self._labels = request.labels
         self._views = [library.view(label) for label in request.labels]
         self._durations = np.array([p.duration for p in request.phonemes])
         self._decided: list[int] = []
@@ -112,9 +115,8 @@ class OnlineSelection:
 
     def _forward(self) -> None:
         k = len(self._back) + 1
-        best, through = _best_predecessors(
-            self._views[k - 1], self._views[k], self._cost, 1.0 - self._gamma
-        )
+        table = self._library.joins(self._labels[k - 1], self._labels[k])
+        best, through = best_predecessors(table, self._cost, 1.0 - self._gamma)
         self._back.append(best)
         self._cost = through + self._gamma * duration_cost(
             self._views[k].durations, self._durations[k]

@@ -5,10 +5,9 @@ cost of a sequence ending in candidate ``j`` of phoneme ``k``::
 
     c_k(j) = γ C_dur(d_j, d(p_k)) + min_i [c_{k−1}(i) + (1 − γ) ‖last_i − first_j‖²]
 
-The inner minimum over all pairs is one matrix product per phoneme: with
-‖a − b‖² = ‖a‖² + ‖b‖² − 2a·b, the term to minimise over ``i`` is
-``c_{k−1}(i) + w‖a_i‖² − 2w a_i·b_j`` (``w = 1 − γ``), and ``w‖b_j‖²`` is added after.
-Candidates are processed in column blocks so memory stays bounded for any library size.
+The join costs ``‖last_i − first_j‖²`` do not depend on the request: they are prepared once
+per pair of classes (:mod:`synthesis.headbrow.joins`, kept with the library), so a request's
+step is additions and minima, bounded so that most pairs need no look at all.
 """
 
 from __future__ import annotations
@@ -20,6 +19,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma, duration_cost, sequence_costs, total_cost
+from synthesis.headbrow.joins import best_predecessors
 from synthesis.headbrow.library import ClassView, SegmentLibrary
 from synthesis.model import LaughRequest
 
@@ -35,9 +35,6 @@ the mean join jump (0.54 normalised units) is 86 % below random choice and withi
 γ = 0.5 value. Higher γ halves the duration error but makes joins much worse; lower γ buys
 little continuity for much more stretching.
 """
-
-_BLOCK_ENTRIES: Final[int] = 1 << 21
-"""Most entries of one pairwise cost block (16 MiB of float64)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,7 +105,7 @@ def select_segments(
     views = [library.view(label) for label in request.labels]
     durations = np.array([p.duration for p in request.phonemes])
     if method == "viterbi":
-        local = _viterbi(views, durations, weight)
+        local = _viterbi(library, request.labels, durations, weight)
     elif method == "greedy":
         local = _greedy(views, durations, weight)
     else:
@@ -155,50 +152,19 @@ def _greedy(views: list[ClassView], durations: np.ndarray, gamma: float) -> list
     return chosen
 
 
-def _viterbi(views: list[ClassView], durations: np.ndarray, gamma: float) -> list[int]:
+def _viterbi(
+    library: SegmentLibrary, labels: tuple[str, ...], durations: np.ndarray, gamma: float
+) -> list[int]:
     """The candidates minimising eq. 4 exactly, by dynamic programming over the phonemes."""
+    views = [library.view(label) for label in labels]
     cost = gamma * duration_cost(views[0].durations, durations[0])
     backpointers = []
     for k in range(1, len(views)):
-        best, through = _best_predecessors(views[k - 1], views[k], cost, 1.0 - gamma)
+        table = library.joins(labels[k - 1], labels[k])
+        best, through = best_predecessors(table, cost, 1.0 - gamma)
         backpointers.append(best)
         cost = through + gamma * duration_cost(views[k].durations, durations[k])
     path = [int(np.argmin(cost))]
     for best in reversed(backpointers):
         path.append(int(best[path[-1]]))
     return path[::-1]
-
-
-def _best_predecessors(
-    previous: ClassView, current: ClassView, cost: np.ndarray, weight: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """For each current candidate j: argmin_i and min_i of cost_i + w‖last_i − first_j‖².
-
-    Returns
-    -------
-    best : np.ndarray [shape=(N_current,)]
-    value : np.ndarray [shape=(N_current,)]
-    """
-    n = current.indices.size
-    if weight == 0.0:
-        i = int(np.argmin(cost))
-        return np.full(n, i), np.full(n, cost[i])
-    # One product gives first_j · (−2w last_i) + base_i: the candidate matrix is augmented
-    # with a column of ones, so no separate pass adds base. Rows are current candidates so
-    # the minimum runs along contiguous memory. Shifting base by its minimum keeps the
-    # numbers small (the argmin does not change).
-    base = cost + weight * previous.last_sq
-    shift = float(base.min())
-    right = np.vstack([previous.last.T * (-2.0 * weight), (base - shift)[None, :]])
-    best = np.empty(n, dtype=np.int64)
-    value = np.empty(n)
-    block = max(1, _BLOCK_ENTRIES // max(1, previous.indices.size))
-    for start in range(0, n, block):
-        stop = min(n, start + block)
-        pair = current.first_ones[start:stop] @ right
-        columns = np.argmin(pair, axis=1)
-        best[start:stop] = columns
-        value[start:stop] = np.take_along_axis(pair, columns[:, None], axis=1)[:, 0]
-    value += shift
-    value += weight * current.first_sq
-    return best, value

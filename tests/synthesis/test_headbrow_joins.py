@@ -1,0 +1,152 @@
+"""The exact Viterbi on prepared join tables: the same choices as brute force and as the
+matrix-product Viterbi it replaced (kept in ``viterbi_reference.py``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from viterbi_reference import reference_viterbi
+
+from synthesis.bundle import default_model
+from synthesis.corpus.grammar import CallSampler, episode_phonemes, subject_style
+from synthesis.headbrow import SegmentLibrary, select_segments
+from synthesis.headbrow.costs import continuity_cost
+from synthesis.headbrow.joins import best_predecessors, join_table
+from synthesis.headbrow.online import OnlineSelection
+from synthesis.io import read_request
+from synthesis.model import LaughRequest, Phoneme
+from synthesis.phonemes import PHONEMES
+
+LAUGHS = sorted((Path(__file__).parents[2] / "assets" / "laughs").glob("*.json"))
+
+
+def dense_predecessors(
+    last: np.ndarray, first: np.ndarray, cost: np.ndarray, weight: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """min_i and argmin_i of cost_i + weight ‖last_i − first_j‖², over every pair."""
+    pair = cost[None, :] + weight * continuity_cost(last[None, :, :], first[:, None, :])
+    return pair.argmin(axis=1), pair.min(axis=1)
+
+
+def clustered_points(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Positions in a few tight clusters, so near-equal join costs are common."""
+    centres = rng.normal(0.0, 1.0, size=(4, 11))
+    return centres[rng.integers(0, 4, size=n)] + rng.normal(0.0, 0.05, size=(n, 11))
+
+
+def grammar_laughs(rng: np.random.Generator, count: int) -> list[LaughRequest]:
+    style, calls = subject_style(rng), CallSampler(rng)
+    return [
+        LaughRequest(tuple(episode_phonemes(rng, style, calls)), intensity=float(rng.uniform()))
+        for _ in range(count)
+    ]
+
+
+def test_a_join_table_holds_eq_8_and_each_candidates_nearest(rng: np.random.Generator) -> None:
+    last, first = rng.normal(size=(40, 11)), rng.normal(size=(25, 11))
+    table = join_table(last, first, nearest=6)
+    direct = continuity_cost(last[None, :, :], first[:, None, :])
+    np.testing.assert_allclose(table.costs, direct, rtol=1e-12)
+    ranked = np.sort(direct, axis=1)
+    np.testing.assert_allclose(table.nearest_costs, ranked[:, :6], rtol=1e-12)
+    np.testing.assert_allclose(table.beyond, ranked[:, 6], rtol=1e-12)
+    picked = np.take_along_axis(table.costs, table.nearest, axis=1)
+    np.testing.assert_array_equal(picked, table.nearest_costs)
+    whole = join_table(last, first, nearest=100)  # every predecessor kept: nothing beyond
+    assert whole.nearest.shape == (25, 40)
+    assert np.all(np.isinf(whole.beyond))
+
+
+@pytest.mark.parametrize("weight", [0.05, 0.5, 1.0, 0.0])
+@pytest.mark.parametrize("spread", [0.01, 1.0, 30.0])
+def test_a_step_equals_the_dense_minimum_over_every_pair(
+    rng: np.random.Generator, weight: float, spread: float
+) -> None:
+    # Small tables and few cheapest predecessors force the bound and the dense rows to work.
+    for trial in range(40):
+        n_previous, n_current = rng.integers(1, 60, size=2)
+        points = clustered_points if trial % 2 else lambda g, n: g.normal(size=(n, 11))
+        last, first = points(rng, n_previous), points(rng, n_current)
+        cost = rng.exponential(spread, size=n_previous)
+        table = join_table(last, first, nearest=int(rng.integers(1, 8)))
+        best, value = best_predecessors(table, cost, weight, cheapest=int(rng.integers(1, 6)))
+        want_best, want_value = dense_predecessors(last, first, cost, weight)
+        np.testing.assert_allclose(value, want_value, rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(best, want_best)
+
+
+def test_equal_costs_keep_the_lower_index_like_a_dense_argmin() -> None:
+    last = np.zeros((5, 11))  # five identical predecessors, equal cost: every one ties
+    first = np.ones((3, 11))
+    best, value = best_predecessors(join_table(last, first, nearest=2), np.zeros(5), 0.5)
+    assert best.tolist() == [0, 0, 0]
+    np.testing.assert_allclose(value, 0.5 * 11)
+
+
+def brute_force_indices(library: SegmentLibrary, request: LaughRequest, gamma: float) -> tuple:
+    """The exact minimum of eq. 4 over every sequence, by one broadcast sum (3 phonemes)."""
+    views = [library.view(label) for label in request.labels]
+    d = [
+        gamma * np.expm1(np.abs(v.durations - p.duration))
+        for v, p in zip(views, request.phonemes, strict=True)
+    ]
+    j01 = continuity_cost(views[0].last[:, None, :], views[1].first[None, :, :])
+    j12 = continuity_cost(views[1].last[:, None, :], views[2].first[None, :, :])
+    w = 1.0 - gamma
+    total = (
+        d[0][:, None, None] + d[1][None, :, None] + d[2][None, None, :]
+        + w * j01[:, :, None] + w * j12[None, :, :]
+    )  # fmt: skip
+    flat = np.unravel_index(int(np.argmin(total)), total.shape)
+    return tuple(int(v.indices[j]) for v, j in zip(views, flat, strict=True))
+
+
+@pytest.mark.parametrize("gamma", [0.5, 0.95, 0.99])
+def test_viterbi_equals_brute_force_with_more_candidates_than_the_tables_keep(
+    rng: np.random.Generator, gamma: float
+) -> None:
+    counts = {"silence": 90, "a": 70, "fricative": 60}  # > NEAREST + CHEAPEST per class
+    labels = [label for label, n in counts.items() for _ in range(n)]
+    lengths = rng.integers(2, 5, size=len(labels))
+    library = SegmentLibrary(
+        frames=rng.normal(size=(int(lengths.sum()), 11)),
+        offsets=np.concatenate([[0], np.cumsum(lengths)]),
+        durations=rng.uniform(0.04, 0.6, size=len(labels)),
+        labels=np.array(labels),
+        intensities=rng.uniform(size=len(labels)),
+        scales=np.ones(11),
+    )
+    for _ in range(15):
+        chosen = rng.choice(list(counts), size=3)
+        request = LaughRequest(
+            tuple(Phoneme(str(c), float(rng.uniform(0.03, 0.7))) for c in chosen)
+        )
+        assert select_segments(library, request, gamma=gamma).indices == brute_force_indices(
+            library, request, gamma
+        )
+
+
+@pytest.mark.parametrize("path", LAUGHS, ids=[p.stem for p in LAUGHS])
+def test_viterbi_equals_the_reference_on_every_shipped_laugh(path: Path) -> None:
+    library = default_model().headbrow
+    request = read_request(path)
+    for gamma in (0.95, 0.5, 0.8):
+        chosen = select_segments(library, request, gamma=gamma)
+        assert chosen.indices == reference_viterbi(library, request, gamma)
+
+
+def test_viterbi_equals_the_reference_on_random_requests(rng: np.random.Generator) -> None:
+    library = default_model().headbrow
+    requests = grammar_laughs(rng, 25)
+    for _ in range(15):  # any class after any class, durations of any phoneme
+        labels = rng.choice(PHONEMES, size=int(rng.integers(1, 30)))
+        durations = rng.uniform(0.02, 2.0, size=labels.size)
+        requests.append(LaughRequest(tuple(map(Phoneme, labels.tolist(), durations.tolist()))))
+    for request in requests:
+        gamma = float(rng.choice([0.95, rng.uniform(0.3, 1.0)]))
+        want = reference_viterbi(library, request, gamma)
+        assert select_segments(library, request, gamma=gamma).indices == want
+        online = OnlineSelection(library, request, gamma=gamma)
+        assert tuple(online.index(k) for k in range(len(request.phonemes))) == want
