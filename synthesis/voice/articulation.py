@@ -50,6 +50,9 @@ class Articulation:
         Standard deviation of the cycle-to-cycle amplitude perturbation (relative).
     highpass : float
         Cut-off (Hz) of a high-pass in front of the resonators; 0 for none.
+    jaw : bool
+        Whether the jaw opens and closes with the call, sweeping F1
+        (:data:`synthesis.voice.tract.JAW_SWING`); not for closed-mouth sounds.
     """
 
     formants: tuple[tuple[float, float], ...]
@@ -61,14 +64,15 @@ class Articulation:
     jitter: float = 0.018
     shimmer: float = 0.15
     highpass: float = 0.0
+    jaw: bool = True
 
 
 _UPPER: Final = ((3600.0, 250.0), (4600.0, 300.0), (5600.0, 450.0))
 
-SCHWA: Final = ((620.0, 100.0), (1500.0, 120.0), (2600.0, 170.0))
+SCHWA: Final = ((700.0, 100.0), (1500.0, 120.0), (2600.0, 170.0))
 """The central vowel (the ``vowel`` class): most laugh calls are close to it."""
 
-CENTRALISATION: Final = 0.6
+CENTRALISATION: Final = 0.75
 """How far the F1 and F2 of a laugh's /a/, /e/, /i/, /o/ lie towards the central vowel, in log
 frequency: laughing vowels are only loosely articulated (Bachorowski, Smoski & Owren 2001;
 Szameitat et al. 2009), so the class keeps its quality without the distinct vowels that make a
@@ -104,6 +108,7 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
         closing=0.35,
         jitter=0.03,
         shimmer=0.2,
+        jaw=False,
     ),
     # A nasal murmur: low F1, the oral cavity closed off by a zero near 1 kHz, damped highs.
     "nasal": Articulation(
@@ -111,6 +116,7 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
         antiformant=(850.0, 200.0),
         noise=0.08,
         closing=0.3,
+        jaw=False,
     ),
     "ne": Articulation(
         ((270.0, 350.0), (1150.0, 500.0), (2300.0, 600.0)),

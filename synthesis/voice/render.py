@@ -21,21 +21,20 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import ndimage, signal
+from scipy import signal
 
 from synthesis.errors import SynthesisError
 from synthesis.model import LaughRequest, Prosody, check_seed
 from synthesis.voice.articulation import (
     ARTICULATIONS,
-    ASPIRATION_DAMPING,
     SILENT,
     Articulation,
-    articulation_sos,
     is_h,
     shaped,
 )
 from synthesis.voice.contour import request_prosody
 from synthesis.voice.source import burst, glottal_source
+from synthesis.voice.tract import JAW_SWING, jaw_opening, smooth, vocal_tract
 from synthesis.voice.voices import (
     DEFAULT_VOICE,
     ROOM_DECAY_SECONDS,
@@ -53,17 +52,12 @@ MIN_F0 = 30.0
 MAX_F0 = 2000.0
 """Pitch range the voice accepts: wider than any laugh (Praat tracks 75..1000 Hz here), narrow
 enough to catch a contour in the wrong unit."""
-GLIDE_SECONDS = 0.02
-"""Time over which formants move from one class to the next (coarticulation)."""
 LOUDNESS_HOP_SECONDS = 0.005
 """Step of the loudness stage; its window is a 5-step triangle (25 ms, shorter than Praat's
 32 ms intensity window, so the energy Praat measures back is the one requested)."""
 RING_OUT_SECONDS = 0.02
 """How long the vocal tract may ring into a silence before the output is gated to zero."""
 PEAK_LIMIT = 0.99
-RUN_GAP_SECONDS = 0.05
-"""Silence after which a filter restarts from rest: the narrowest formant (80 Hz wide) has
-decayed by over 100 dB by then."""
 
 _QUIET = Articulation(formants=(), voiced=False, noise=0.0)
 
@@ -140,20 +134,42 @@ def synthesize_laugh(
     voiced, noise, activity = _excitation(plan, prosody, request.intensity, sample_rate, rng)
     # A louder laugh drops the jaw further: F1 from -15 % to +15 % (quantised, so filters cache).
     opening = 0.85 + 0.3 * round(request.intensity * 20) / 20
-    tracts = {
-        name: shaped(articulation, formant_scale=profile.formant_scale, opening=opening)
-        for name, articulation in ARTICULATIONS.items()
-    }
-    voice_samples = _vocal_tract(voiced, noise, plan, tracts, sample_rate)
     target = _frames_to_samples(prosody.energy, prosody.rate, n, sample_rate)
+    calls = np.array([a.voiced for a in plan.articulations])
+    voice_samples = vocal_tract(
+        voiced,
+        noise,
+        jaw_opening(target, plan.segment, plan.starts, calls),
+        filters=plan.filters,
+        segment=plan.segment,
+        tracts=_tracts(profile.formant_scale, opening),
+        sample_rate=sample_rate,
+    )
     samples = _follow_energy(voice_samples, activity, target, sample_rate)
     samples *= _silence_gate(plan, sample_rate)
     if room == "small":
-        samples = _in_room(samples, sample_rate, rng)
+        # Heard in the room, as Praat measures it: the tail of each call adds to the next,
+        # the direct sound of a call's peak is less than its dry level.
+        samples = _level_as_heard(_in_room(samples, sample_rate, rng), target, sample_rate)
     peak = float(np.max(np.abs(samples), initial=0.0))
     if peak > PEAK_LIMIT:
         samples *= PEAK_LIMIT / peak
     return samples
+
+
+def _tracts(
+    formant_scale: float, opening: float
+) -> dict[str, tuple[Articulation, Articulation, Articulation]]:
+    """Each class's tract with the jaw closed, at the laugh's opening, and wide open."""
+    tracts = {}
+    for name, articulation in ARTICULATIONS.items():
+        swing = JAW_SWING if articulation.jaw else 0.0
+        closed, mean, opened = (
+            shaped(articulation, formant_scale=formant_scale, opening=opening * factor)
+            for factor in (1.0 - swing, 1.0, 1.0 + swing)
+        )
+        tracts[name] = (closed, mean, opened)
+    return tracts
 
 
 def _check_options(request: LaughRequest, sample_rate: int, seed: int) -> None:
@@ -218,7 +234,7 @@ def _excitation(
     ).reshape(len(table), 5)
     voiced_class, noise_level = recipes[plan.segment, 0], recipes[plan.segment, 1]
     f0, frame_voiced = _pitch_samples(prosody, n, sample_rate)
-    voicing = _smooth(voiced_class * frame_voiced, 0.003, sample_rate)
+    voicing = smooth(voiced_class * frame_voiced, 0.003, sample_rate)
     # The glottis runs only where voicing is on (computing it elsewhere would be thrown away).
     on = np.flatnonzero(voicing > 1e-9)
     closing, jitter, shimmer = recipes[plan.segment[on], 2:].T
@@ -282,55 +298,6 @@ def _pitch_samples(prosody: Prosody, n: int, sample_rate: float) -> tuple[np.nda
     return f0, voiced[frame].astype(np.float64)
 
 
-def _vocal_tract(
-    voiced: np.ndarray,
-    noise: np.ndarray,
-    plan: _Plan,
-    tracts: dict[str, Articulation],
-    sample_rate: float,
-) -> np.ndarray:
-    """Filter both sources, gliding between the segments' filters.
-
-    Noise goes through a damped copy of a vowel's tract: with the glottis open (aspiration,
-    whisper) the formants widen, and noise through the modal, narrow resonances would ring
-    periodically enough for a pitch tracker to call it voiced.
-    """
-    output = np.zeros_like(voiced)
-    # Integer codes, not strings: comparing a string per sample is slow at 44.1 kHz.
-    used = sorted(set(plan.filters))
-    codes = np.array([used.index(name) for name in plan.filters])[plan.segment]
-    gap = round(RUN_GAP_SECONDS * sample_rate)
-    for code, name in enumerate(used):
-        weight = _smooth((codes == code).astype(np.float64), GLIDE_SECONDS, sample_rate)
-        articulation = tracts.get(name, tracts["vowel"])
-        if articulation.voiced:
-            sos = articulation_sos(articulation, sample_rate)
-            _filter_runs(output, voiced * weight, sos, gap=gap)
-        damping = ASPIRATION_DAMPING if articulation.voiced else 1.0
-        sos = articulation_sos(articulation, sample_rate, damping=damping)
-        _filter_runs(output, noise * weight, sos, gap=gap)
-    return output
-
-
-def _filter_runs(output: np.ndarray, source: np.ndarray, sos: np.ndarray, *, gap: int) -> None:
-    """Add ``source`` filtered by ``sos`` to ``output`` in place, one run of sound at a time.
-
-    Filtering long stretches of zeros lets the filter state decay into subnormal numbers,
-    which slows IIR filtering tenfold. Runs are split at silent gaps of ``gap`` samples
-    (:data:`RUN_GAP_SECONDS`), after which the ringing is below -100 dB: each run starts
-    from rest.
-    """
-    nonzero = np.flatnonzero(source)
-    if nonzero.size == 0:
-        return
-    breaks = np.flatnonzero(np.diff(nonzero) > gap)
-    starts = nonzero[np.concatenate([[0], breaks + 1])]
-    stops = nonzero[np.concatenate([breaks, [nonzero.size - 1]])] + 1
-    for start, stop in zip(starts, stops, strict=True):
-        end = min(output.size, int(stop) + gap)
-        output[start:end] += signal.sosfilt(sos, source[start:end])
-
-
 def _in_room(samples: np.ndarray, sample_rate: float, rng: np.random.Generator) -> np.ndarray:
     """``samples`` as heard about a metre away in a small furnished room.
 
@@ -383,6 +350,28 @@ def _follow_energy(
     return voice * np.interp(np.arange(n), centres[valid], gain)
 
 
+def _level_as_heard(heard: np.ndarray, target: np.ndarray, sample_rate: float) -> np.ndarray:
+    """``heard`` with its loud stretches brought back to ``target``'s short-time RMS.
+
+    In the room a call's peak loses part of its direct sound to the tail and gains the tail of
+    what came before: a small level change, measured on the loud blocks only (over 30 % of the
+    loudest; tails and pauses carry the gain of the sound around them).
+    """
+    n = heard.size
+    hop = max(1, round(LOUDNESS_HOP_SECONDS * sample_rate))
+    if n == 0:
+        return heard
+    kernel = np.array([1.0, 2.0, 3.0, 2.0, 1.0]) / 9.0
+    power = np.convolve(_block_means(heard**2, hop), kernel, mode="same")
+    wanted = np.sqrt(np.convolve(_block_means(target**2, hop), kernel, mode="same"))
+    loud = (wanted > 0.3 * wanted.max(initial=0.0)) & (power > 1e-20)
+    if not loud.any():
+        return heard
+    centres = (np.arange(power.size) + 0.5) * hop
+    gain = wanted[loud] / np.sqrt(power[loud])
+    return heard * np.interp(np.arange(n), centres[loud], gain)
+
+
 def _block_means(values: np.ndarray, hop: int) -> np.ndarray:
     """Means of consecutive blocks of ``hop`` samples (the last one may be shorter).
 
@@ -415,28 +404,3 @@ def _frames_to_samples(values: np.ndarray, rate: float, n: int, sample_rate: flo
     if values.size == 0:
         return np.zeros(n)
     return np.interp(np.arange(n) / sample_rate, np.arange(values.size) / rate, values)
-
-
-def _smooth(values: np.ndarray, seconds: float, sample_rate: float) -> np.ndarray:
-    """A triangular moving average spanning ``seconds`` of a piecewise-constant signal.
-
-    Only the neighbourhoods of the steps are filtered (two box filters of half the span):
-    elsewhere the average of a constant is that constant, and masks over long laughs have few
-    steps, so this costs a fraction of filtering every sample.
-    """
-    source = values.astype(np.float64)
-    out = source.copy()
-    size = max(1, round(0.5 * seconds * sample_rate))
-    steps = np.flatnonzero(np.diff(source)) + 1
-    if size == 1 or steps.size == 0:
-        return out
-    # Merge the steps' neighbourhoods [step - size, step + size) where they overlap.
-    lows, highs = np.maximum(steps - size, 0), np.minimum(steps + size, out.size)
-    first = np.concatenate([[True], lows[1:] > highs[:-1]])
-    group_highs = np.maximum.reduceat(highs, np.flatnonzero(first))
-    for low, high in zip(lows[first], group_highs, strict=True):
-        start, stop = max(low - size, 0), min(high + size, out.size)
-        once = ndimage.uniform_filter1d(source[start:stop], size, mode="nearest")
-        smoothed = ndimage.uniform_filter1d(once, size, mode="nearest")
-        out[low:high] = smoothed[low - start : high - start]
-    return out
