@@ -2,45 +2,29 @@
 
 The continuity cost (eq. 8) of a join depends only on the two segments, never on the request,
 so for each pair of pseudo-phoneme classes (previous, current) a :class:`JoinTable` holds, made
-once per library and pair on first use:
+once per library and pair on first use, every ``C_cont(last_i, first_j)`` with, for each
+current candidate ``j``, the previous candidates in ascending order of that cost.
 
-- ``costs``: every ``C_cont(last_i, first_j)`` [shape=(N_current, N_previous)];
-- ``nearest`` / ``nearest_costs``: for each current candidate ``j``, the :data:`NEAREST`
-  previous candidates of smallest join cost, ascending (ties: lower index first);
-- ``beyond``: the next smallest join cost after them (every later one is at least this).
+A Viterbi step (:func:`best_predecessors`) is then additions and minima only. For candidate
+``j`` it needs ``min_i c_i + w C_cont(i, j)`` (``w = 1 − γ``); walking ``j``'s predecessors from
+the cheapest join, every predecessor not yet seen costs at least ``min_i c_i + w C_cont`` of the
+current one, so the walk stops as soon as that bound exceeds the best sum found. The result is
+the dense minimum over all pairs, the same value (the same additions) and the same index
+(equal sums: the lower index, as ``np.argmin``), after looking at a few dozen pairs per
+candidate instead of all of them (23 on average on the default library, of 420).
 
-A Viterbi step (:func:`best_predecessors`) then needs only additions and minima. With
-``v_i = c_{k−1}(i) / w`` (``w = 1 − γ``), candidate ``j`` needs ``min_i v_i + C_cont(i, j)``:
-
-1. evaluate it over ``j``'s nearest predecessors and over the :data:`CHEAPEST` predecessors of
-   smallest ``v`` (found per step by one partition);
-2. every other predecessor has ``C_cont ≥ beyond_j`` and ``v ≥`` the next smallest ``v``, so
-   their sum bounds all of them from below; where that bound cannot beat the minimum found,
-   the minimum is exact;
-3. the few candidates left open (about 1 % on the default library) take the minimum over all
-   predecessors.
-
-The result equals the dense minimum over all pairs (the bound of step 2 only skips pairs that
-cannot reach it); it costs about (NEAREST + CHEAPEST) pairs per candidate instead of
-N_previous.
+The walk is a loop, compiled by numba on first use (and cached on disk), as librosa does for
+its own loops; :func:`step_loop` is the same loop uncompiled, for tests.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Final
+from functools import cache
+from typing import Any
 
 import numpy as np
-
-NEAREST: Final[int] = 32
-"""Nearest predecessors (by join cost) kept per candidate."""
-
-CHEAPEST: Final[int] = 16
-"""Predecessors of smallest path cost evaluated against every candidate at each step."""
-
-_SLACK: Final[float] = 1e-9
-"""Relative margin of the bound of step 2: a pair within it of the minimum is evaluated, so
-rounding can never skip a pair that ties."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -49,31 +33,25 @@ class JoinTable:
 
     Attributes
     ----------
+    order : np.ndarray [shape=(N_current, N_previous), dtype=int32]
+        Row ``j``: the previous candidates by ascending join cost to ``j`` (ties: lower index
+        first).
     costs : np.ndarray [shape=(N_current, N_previous)]
-        ``C_cont(s_i, s_j) = ‖last_i − first_j‖²`` (eq. 8), row ``j``, column ``i``.
-    nearest : np.ndarray [shape=(N_current, T)]
-        For each current candidate, the ``T = min(NEAREST, N_previous)`` previous candidates
-        of smallest join cost, ascending (ties: lower index first).
-    nearest_costs : np.ndarray [shape=(N_current, T)]
-        Their join costs.
-    beyond : np.ndarray [shape=(N_current,)]
-        The smallest join cost of a previous candidate not in ``nearest`` (inf if none).
+        Row ``j``: their join costs ``C_cont = ‖last_i − first_j‖²`` (eq. 8), ascending.
     """
 
+    order: np.ndarray
     costs: np.ndarray
-    nearest: np.ndarray
-    nearest_costs: np.ndarray
-    beyond: np.ndarray
 
     @property
     def shape(self) -> tuple[int, int]:
         """``(N_current, N_previous)``."""
-        rows, columns = self.costs.shape
+        rows, columns = self.order.shape
         return int(rows), int(columns)
 
 
-def join_table(last: np.ndarray, first: np.ndarray, *, nearest: int = NEAREST) -> JoinTable:
-    """The :class:`JoinTable` from segments ending at ``last`` to segments starting at ``first``.
+def join_costs(last: np.ndarray, first: np.ndarray) -> np.ndarray:
+    """``‖last_i − first_j‖²`` for every pair [shape=(N_current, N_previous)].
 
     Parameters
     ----------
@@ -81,40 +59,31 @@ def join_table(last: np.ndarray, first: np.ndarray, *, nearest: int = NEAREST) -
         Normalised last positions of the previous class's candidates.
     first : np.ndarray [shape=(N_current, 11)]
         Normalised first positions of the current class's candidates.
-    nearest : int
-        How many nearest predecessors to keep per candidate (>= 1).
     """
-    n_current, n_previous = first.shape[0], last.shape[0]
-    costs = np.zeros((n_current, n_previous))
+    costs = np.zeros((first.shape[0], last.shape[0]))
     for channel in range(first.shape[1]):  # one channel at a time: no (N, N, 11) temporary
         difference = np.subtract.outer(first[:, channel], last[:, channel])
         difference *= difference
         costs += difference
-    kept = max(1, min(int(nearest), n_previous))
-    if kept < n_previous:
-        candidates = np.argpartition(costs, kept, axis=1)[:, : kept + 1]
-    else:
-        candidates = np.broadcast_to(np.arange(n_previous), costs.shape)
-    values = np.take_along_axis(costs, candidates, axis=1)
-    order = np.lexsort((candidates, values), axis=1)
-    candidates = np.take_along_axis(candidates, order, axis=1)
-    values = np.take_along_axis(values, order, axis=1)
-    beyond = values[:, kept].copy() if kept < n_previous else np.full(n_current, np.inf)
-    arrays = {
-        "costs": costs,
-        "nearest": np.ascontiguousarray(candidates[:, :kept], dtype=np.intp),
-        "nearest_costs": np.ascontiguousarray(values[:, :kept]),
-        "beyond": beyond,
-    }
-    for array in arrays.values():
+    return costs
+
+
+def join_table(last: np.ndarray, first: np.ndarray) -> JoinTable:
+    """The :class:`JoinTable` from segments ending at ``last`` to segments starting at ``first``
+    (arguments as for :func:`join_costs`)."""
+    costs = join_costs(last, first)
+    order = np.argsort(costs, axis=1, kind="stable").astype(np.int32)
+    ranked = np.take_along_axis(costs, order, axis=1)
+    for array in (order, ranked):
         array.setflags(write=False)
-    return JoinTable(**arrays)
+    return JoinTable(order=order, costs=ranked)
 
 
 def best_predecessors(
-    table: JoinTable, cost: np.ndarray, weight: float, *, cheapest: int = CHEAPEST
+    table: JoinTable, cost: np.ndarray, weight: float, target: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """For each current candidate j: argmin_i and min_i of ``cost_i + weight · C_cont(i, j)``.
+    """For each current candidate j: argmin_i and min_i of ``cost_i + weight · C_cont(i, j)``
+    (plus ``target_j``).
 
     Parameters
     ----------
@@ -123,45 +92,56 @@ def best_predecessors(
         Cheapest path cost ending in each previous candidate.
     weight : float
         ``1 − γ`` (0: no join cost, every candidate follows the cheapest predecessor).
-    cheapest : int
-        How many predecessors of smallest cost to evaluate against every candidate (>= 1).
+    target : np.ndarray [shape=(N_current,)], optional
+        Added to each minimum (the weighted duration costs of the current phoneme).
 
     Returns
     -------
     best : np.ndarray [shape=(N_current,)]
     value : np.ndarray [shape=(N_current,)]
     """
-    n_current, n_previous = table.shape
+    n_current, _ = table.shape
+    extra = np.zeros(n_current) if target is None else np.asarray(target, dtype=np.float64)
     if weight == 0.0:
         i = int(np.argmin(cost))
-        return np.full(n_current, i), np.full(n_current, cost[i])
-    scaled = cost / weight
-    rows = np.arange(n_current)
-    near = scaled[table.nearest]
-    near += table.nearest_costs
-    # argmin then a pick: a minimum along short rows is several times slower in numpy
-    picked = rows * near.shape[1] + near.argmin(axis=1)
-    best = table.nearest.ravel()[picked]
-    value = near.ravel()[picked]
-    count = max(1, min(int(cheapest), n_previous))
-    if count < n_previous:
-        split = np.argpartition(scaled, count)
-        chosen, floor = split[:count], float(scaled[split[count]])
-    else:
-        chosen, floor = np.arange(n_previous), np.inf
-    through = table.costs[:, chosen]
-    through += scaled[chosen]
-    column = through.argmin(axis=1)
-    other = through[rows, column]
-    # Equal values: the lower index, as a dense argmin would choose.
-    better = (other < value) | ((other == value) & (chosen[column] < best))
-    best = np.where(better, chosen[column], best)
-    value = np.where(better, other, value)
-    bound = floor + table.beyond
-    open_rows = np.flatnonzero(bound <= value + _SLACK * np.maximum(1.0, np.abs(value)))
-    if open_rows.size:
-        dense = table.costs[open_rows] + scaled
-        columns = dense.argmin(axis=1)
-        best[open_rows] = columns
-        value[open_rows] = dense[np.arange(open_rows.size), columns]
-    return best, value * weight
+        return np.full(n_current, i), cost[i] + extra
+    best = np.empty(n_current, dtype=np.int64)
+    value = np.empty(n_current)
+    walk = _compiled_step()
+    walk(table.order, table.costs, np.asarray(cost, np.float64), float(weight), extra, best, value)
+    return best, value
+
+
+def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
+    order: np.ndarray,
+    costs: np.ndarray,
+    cost: np.ndarray,
+    weight: float,
+    target: np.ndarray,
+    best: np.ndarray,
+    value: np.ndarray,
+) -> None:
+    """The walk of :func:`best_predecessors` (``weight > 0``), filling ``best`` and ``value``."""
+    floor = cost.min()
+    for j in range(order.shape[0]):
+        top = np.inf
+        arg = -1
+        for r in range(order.shape[1]):
+            join = weight * costs[j, r]
+            if floor + join > top:  # no predecessor left can reach the best sum
+                break
+            i = order[j, r]
+            total = cost[i] + join
+            if total < top or (total == top and i < arg):
+                top = total
+                arg = i
+        best[j] = arg
+        value[j] = top + target[j]
+
+
+@cache
+def _compiled_step() -> Callable[..., Any]:
+    import numba
+
+    compiled: Callable[..., Any] = numba.njit(cache=True, nogil=True)(step_loop)
+    return compiled

@@ -193,7 +193,7 @@ class SegmentLibrary:
         return cached
 
     def prepare_joins(self) -> None:
-        """Make the join tables of every pair of classes now (about 0.3 s and 40 MB on the
+        """Make the join tables of every pair of classes now (about 0.5 s and 60 MB on the
         default library), so that no live request waits for one."""
         for previous in PHONEMES:
             for current in PHONEMES:

@@ -15,10 +15,10 @@ from __future__ import annotations
 import numpy as np
 
 from synthesis.errors import SynthesisError
-from synthesis.headbrow.costs import check_gamma, duration_cost
+from synthesis.headbrow.costs import check_gamma
 from synthesis.headbrow.joins import best_predecessors
 from synthesis.headbrow.library import SegmentLibrary
-from synthesis.headbrow.select import DEFAULT_GAMMA
+from synthesis.headbrow.select import DEFAULT_GAMMA, weighted_duration_costs
 from synthesis.model import LaughRequest
 
 
@@ -51,7 +51,8 @@ class OnlineSelection:
         self._durations = np.array([p.duration for p in request.phonemes])
         self._decided: list[int] = []
         self._back: list[np.ndarray] = []
-        self._cost = self._gamma * duration_cost(self._views[0].durations, self._durations[0])
+        self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
+        self._cost = self._targets[0]
         self.forward_steps = 0
         """Forward steps of the dynamic programme run so far (the work done)."""
 
@@ -106,7 +107,7 @@ class OnlineSelection:
     def _greedy_next(self) -> int:
         k = len(self._decided)
         view = self._views[k]
-        local = self._gamma * duration_cost(view.durations, self._durations[k])
+        local = self._targets[k]
         if k > 0:
             previous = self._views[k - 1].last[self._decided[-1]]
             difference = view.first - previous
@@ -116,11 +117,8 @@ class OnlineSelection:
     def _forward(self) -> None:
         k = len(self._back) + 1
         table = self._library.joins(self._labels[k - 1], self._labels[k])
-        best, through = best_predecessors(table, self._cost, 1.0 - self._gamma)
+        best, self._cost = best_predecessors(table, self._cost, 1.0 - self._gamma, self._targets[k])
         self._back.append(best)
-        self._cost = through + self._gamma * duration_cost(
-            self._views[k].durations, self._durations[k]
-        )
         self.forward_steps += 1
 
     def _commit_merged(self) -> None:

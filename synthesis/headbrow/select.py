@@ -141,8 +141,8 @@ def _greedy(views: list[ClassView], durations: np.ndarray, gamma: float) -> list
     """Left to right, each segment minimising γ C_dur + (1 − γ) C_cont to the previous one."""
     chosen: list[int] = []
     previous: np.ndarray | None = None
-    for view, wanted in zip(views, durations, strict=True):
-        local = gamma * duration_cost(view.durations, wanted)
+    for view, target in zip(views, weighted_duration_costs(views, durations, gamma), strict=True):
+        local = target
         if previous is not None:
             difference = view.first - previous
             local = local + (1.0 - gamma) * np.einsum("ij,ij->i", difference, difference)
@@ -152,18 +152,28 @@ def _greedy(views: list[ClassView], durations: np.ndarray, gamma: float) -> list
     return chosen
 
 
+def weighted_duration_costs(
+    views: list[ClassView], durations: np.ndarray, gamma: float
+) -> list[np.ndarray]:
+    """``γ C_dur(d_j, d(p_k))`` for every candidate ``j`` of every phoneme ``k`` (one pass)."""
+    sizes = [v.durations.size for v in views]
+    wanted = np.repeat(durations, sizes)
+    every = gamma * duration_cost(np.concatenate([v.durations for v in views]), wanted)
+    return np.split(every, np.cumsum(sizes)[:-1])
+
+
 def _viterbi(
     library: SegmentLibrary, labels: tuple[str, ...], durations: np.ndarray, gamma: float
 ) -> list[int]:
     """The candidates minimising eq. 4 exactly, by dynamic programming over the phonemes."""
     views = [library.view(label) for label in labels]
-    cost = gamma * duration_cost(views[0].durations, durations[0])
+    targets = weighted_duration_costs(views, durations, gamma)
+    cost = targets[0]
     backpointers = []
     for k in range(1, len(views)):
         table = library.joins(labels[k - 1], labels[k])
-        best, through = best_predecessors(table, cost, 1.0 - gamma)
+        best, cost = best_predecessors(table, cost, 1.0 - gamma, targets[k])
         backpointers.append(best)
-        cost = through + gamma * duration_cost(views[k].durations, durations[k])
     path = [int(np.argmin(cost))]
     for best in reversed(backpointers):
         path.append(int(best[path[-1]]))

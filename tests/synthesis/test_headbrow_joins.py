@@ -13,7 +13,7 @@ from synthesis.bundle import default_model
 from synthesis.corpus.grammar import CallSampler, episode_phonemes, subject_style
 from synthesis.headbrow import SegmentLibrary, select_segments
 from synthesis.headbrow.costs import continuity_cost
-from synthesis.headbrow.joins import best_predecessors, join_table
+from synthesis.headbrow.joins import best_predecessors, join_costs, join_table, step_loop
 from synthesis.headbrow.online import OnlineSelection
 from synthesis.io import read_request
 from synthesis.model import LaughRequest, Phoneme
@@ -44,45 +44,49 @@ def grammar_laughs(rng: np.random.Generator, count: int) -> list[LaughRequest]:
     ]
 
 
-def test_a_join_table_holds_eq_8_and_each_candidates_nearest(rng: np.random.Generator) -> None:
+def test_a_join_table_holds_eq_8_in_ascending_order(rng: np.random.Generator) -> None:
     last, first = rng.normal(size=(40, 11)), rng.normal(size=(25, 11))
-    table = join_table(last, first, nearest=6)
+    table = join_table(last, first)
     direct = continuity_cost(last[None, :, :], first[:, None, :])
-    np.testing.assert_allclose(table.costs, direct, rtol=1e-12)
-    ranked = np.sort(direct, axis=1)
-    np.testing.assert_allclose(table.nearest_costs, ranked[:, :6], rtol=1e-12)
-    np.testing.assert_allclose(table.beyond, ranked[:, 6], rtol=1e-12)
-    picked = np.take_along_axis(table.costs, table.nearest, axis=1)
-    np.testing.assert_array_equal(picked, table.nearest_costs)
-    whole = join_table(last, first, nearest=100)  # every predecessor kept: nothing beyond
-    assert whole.nearest.shape == (25, 40)
-    assert np.all(np.isinf(whole.beyond))
+    np.testing.assert_allclose(join_costs(last, first), direct, rtol=1e-12)
+    np.testing.assert_allclose(table.costs, np.sort(direct, axis=1), rtol=1e-12)
+    np.testing.assert_array_equal(np.sort(table.order, axis=1), np.tile(np.arange(40), (25, 1)))
+    np.testing.assert_allclose(
+        np.take_along_axis(direct, table.order.astype(np.intp), axis=1), table.costs, rtol=1e-12
+    )
 
 
+@pytest.mark.parametrize("compiled", [True, False], ids=["numba", "python"])
 @pytest.mark.parametrize("weight", [0.05, 0.5, 1.0, 0.0])
 @pytest.mark.parametrize("spread", [0.01, 1.0, 30.0])
 def test_a_step_equals_the_dense_minimum_over_every_pair(
-    rng: np.random.Generator, weight: float, spread: float
+    rng: np.random.Generator, weight: float, spread: float, compiled: bool
 ) -> None:
-    # Small tables and few cheapest predecessors force the bound and the dense rows to work.
-    for trial in range(40):
+    for trial in range(40 if compiled else 8):
         n_previous, n_current = rng.integers(1, 60, size=2)
         points = clustered_points if trial % 2 else lambda g, n: g.normal(size=(n, 11))
         last, first = points(rng, n_previous), points(rng, n_current)
         cost = rng.exponential(spread, size=n_previous)
-        table = join_table(last, first, nearest=int(rng.integers(1, 8)))
-        best, value = best_predecessors(table, cost, weight, cheapest=int(rng.integers(1, 6)))
+        target = rng.exponential(spread, size=n_current)
+        table = join_table(last, first)
+        if compiled or weight == 0.0:
+            best, value = best_predecessors(table, cost, weight, target)
+        else:
+            best, value = np.empty(n_current, dtype=np.int64), np.empty(n_current)
+            step_loop(table.order, table.costs, cost, weight, target, best, value)
         want_best, want_value = dense_predecessors(last, first, cost, weight)
-        np.testing.assert_allclose(value, want_value, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(value, want_value + target, rtol=1e-12, atol=1e-12)
         np.testing.assert_array_equal(best, want_best)
 
 
-def test_equal_costs_keep_the_lower_index_like_a_dense_argmin() -> None:
-    last = np.zeros((5, 11))  # five identical predecessors, equal cost: every one ties
+def test_equal_sums_keep_the_lower_index_like_a_dense_argmin() -> None:
+    last = np.zeros((5, 11))  # five identical predecessors of equal cost: every sum ties
     first = np.ones((3, 11))
-    best, value = best_predecessors(join_table(last, first, nearest=2), np.zeros(5), 0.5)
+    best, value = best_predecessors(join_table(last, first), np.zeros(5), 0.5)
     assert best.tolist() == [0, 0, 0]
     np.testing.assert_allclose(value, 0.5 * 11)
+    cost = np.array([3.0, 1.0, 2.0, 1.0, 1.0])  # the cheapest three tie: the lowest wins
+    assert best_predecessors(join_table(last, first), cost, 0.5)[0].tolist() == [1, 1, 1]
 
 
 def brute_force_indices(library: SegmentLibrary, request: LaughRequest, gamma: float) -> tuple:
@@ -104,10 +108,10 @@ def brute_force_indices(library: SegmentLibrary, request: LaughRequest, gamma: f
 
 
 @pytest.mark.parametrize("gamma", [0.5, 0.95, 0.99])
-def test_viterbi_equals_brute_force_with_more_candidates_than_the_tables_keep(
+def test_viterbi_equals_brute_force_on_three_phonemes_of_many_candidates(
     rng: np.random.Generator, gamma: float
 ) -> None:
-    counts = {"silence": 90, "a": 70, "fricative": 60}  # > NEAREST + CHEAPEST per class
+    counts = {"silence": 90, "a": 70, "fricative": 60}
     labels = [label for label, n in counts.items() for _ in range(n)]
     lengths = rng.integers(2, 5, size=len(labels))
     library = SegmentLibrary(
@@ -137,6 +141,7 @@ def test_viterbi_equals_the_reference_on_every_shipped_laugh(path: Path) -> None
         assert chosen.indices == reference_viterbi(library, request, gamma)
 
 
+@pytest.mark.slow
 def test_viterbi_equals_the_reference_on_random_requests(rng: np.random.Generator) -> None:
     library = default_model().headbrow
     requests = grammar_laughs(rng, 25)
