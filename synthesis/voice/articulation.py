@@ -50,6 +50,9 @@ class Articulation:
         Standard deviation of the cycle-to-cycle amplitude perturbation (relative).
     highpass : float
         Cut-off (Hz) of a high-pass in front of the resonators; 0 for none.
+    turbulence : float
+        Level of a high-frequency turbulence noise (air forced through the nostrils or teeth)
+        beside the resonant noise, relative to it; unvoiced classes only.
     jaw : bool
         Whether the jaw opens and closes with the call, sweeping F1
         (:data:`synthesis.voice.tract.JAW_SWING`); not for closed-mouth sounds.
@@ -64,6 +67,7 @@ class Articulation:
     jitter: float = 0.018
     shimmer: float = 0.15
     highpass: float = 0.0
+    turbulence: float = 0.0
     jaw: bool = True
 
 
@@ -101,13 +105,15 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
         noise=0.1,
         closing=0.06,
     ),
-    # A grunt is low, lax and rough: wide bandwidths, a smooth closure, strong perturbation.
+    # A grunt is a low, creaky pulse with the mouth closed: a murmur's low F1 and nasal zero, a
+    # tense glottis (sharp closure) and strongly irregular cycles, little breath.
     "grunt": Articulation(
-        ((480.0, 160.0), (1250.0, 200.0), (2500.0, 300.0), *_UPPER),
-        noise=0.3,
-        closing=0.35,
-        jitter=0.03,
-        shimmer=0.2,
+        ((330.0, 130.0), (1100.0, 250.0), (2300.0, 350.0), (3300.0, 450.0)),
+        antiformant=(800.0, 250.0),
+        noise=0.15,
+        closing=0.1,
+        jitter=0.06,
+        shimmer=0.3,
         jaw=False,
     ),
     # A nasal murmur: low F1, the oral cavity closed off by a zero near 1 kHz, damped highs.
@@ -118,12 +124,16 @@ ARTICULATIONS: Final[dict[str, Articulation]] = {
         closing=0.3,
         jaw=False,
     ),
+    # A snort: air forced out through the nose, the mouth closed; noise through the nasal
+    # resonance (~300 Hz, the oral cavity a side branch with its zero) and turbulence at the
+    # nostrils.
     "ne": Articulation(
-        ((270.0, 350.0), (1150.0, 500.0), (2300.0, 600.0)),
-        antiformant=(850.0, 200.0),
+        ((320.0, 250.0), (1000.0, 350.0), (2400.0, 500.0)),
+        antiformant=(750.0, 250.0),
         voiced=False,
         noise=1.0,
-        highpass=200.0,
+        highpass=120.0,
+        turbulence=0.25,
     ),
     # Inhaled air: turbulence at the glottis and the teeth, no low resonance, a hiss.
     "inhalation": Articulation(
@@ -230,6 +240,30 @@ def _cached_sos(articulation: Articulation, sample_rate: float, damping: float) 
     impulse[0] = 1.0
     response = signal.sosfilt(sos, impulse)
     sos[0, :3] /= math.sqrt(float(np.sum(response**2)))
+    return sos
+
+
+TURBULENCE_HZ: Final = 2500.0
+"""Lower edge of the turbulence noise of an :class:`Articulation`."""
+
+
+def turbulence_sos(sample_rate: float) -> np.ndarray:
+    """The filter of the turbulence noise: a high-pass at :data:`TURBULENCE_HZ`, unit power.
+
+    Returns
+    -------
+    sos : np.ndarray [shape=(S, 6)]
+    """
+    return _cached_turbulence(float(sample_rate)).copy()
+
+
+@lru_cache(maxsize=16)
+def _cached_turbulence(sample_rate: float) -> np.ndarray:
+    cutoff = min(TURBULENCE_HZ, 0.4 * sample_rate)
+    sos = signal.butter(2, cutoff, "highpass", fs=sample_rate, output="sos")
+    impulse = np.zeros(int(0.05 * sample_rate))
+    impulse[0] = 1.0
+    sos[0, :3] /= math.sqrt(float(np.sum(signal.sosfilt(sos, impulse) ** 2)))
     return sos
 
 

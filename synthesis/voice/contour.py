@@ -22,13 +22,14 @@ from synthesis.voice.voices import DEFAULT_VOICE, VOICES, VoiceName, voice_profi
 BOUT_GAP_SECONDS = 0.45
 """A pause (or an inhalation) at least this long between two calls starts a new bout."""
 
-CLASS_PITCH = {"grunt": 0.6, "cackle": 1.3, "nasal": 0.9, "ic": 1.05}
-"""F0 of a class relative to the bout's contour (grunts are low, cackles high)."""
+CLASS_PITCH = {"grunt": 0.45, "cackle": 1.3, "nasal": 0.9, "ic": 1.05}
+"""F0 of a class relative to the bout's contour (grunts are low and creaky, about 125 Hz in
+the male voice; cackles high)."""
 
 CLASS_ENERGY = {"grunt": 0.7, "cackle": 1.1, "nasal": 0.45, "ic": 0.85}
 """Peak energy of a class relative to an /a/ call at the same place."""
 
-NOISE_ENERGY = {"ne": 0.2, "click": 0.35, "plosive": 0.3, "inhalation": 0.15, "h": 0.3}
+NOISE_ENERGY = {"ne": 0.35, "click": 0.35, "plosive": 0.3, "inhalation": 0.15, "h": 0.3}
 """Energy of unvoiced sounds relative to the bout's first call."""
 
 BOUT_FALL = (0.2, 0.35)
@@ -207,5 +208,16 @@ def _noise_envelope(phonemes: Sequence[Phoneme], k: int, u: np.ndarray) -> np.nd
     if label == "fricative" and is_h(phonemes, k):
         # Aspiration grows from nothing into the call it introduces.
         return NOISE_ENERGY["h"] * np.sin(0.5 * np.pi * np.clip(u, 0, 1)) ** 2
+    if label == "ne":
+        return NOISE_ENERGY["ne"] * _snort_envelope(np.clip(u, 0, 1))
     kind = "inhalation" if label == "fricative" else label
     return NOISE_ENERGY[kind] * np.sin(np.pi * np.clip(u, 0, 1)) ** 0.6
+
+
+def _snort_envelope(u: np.ndarray) -> np.ndarray:
+    """A nasal burst over its relative time ``u``: forced out within its first fifth, then
+    dying away as the push ends (not the slow swell of a breath)."""
+    attack = 0.2
+    return np.where(
+        u < attack, np.sin(0.5 * np.pi * u / attack) ** 2, ((1 - u) / (1 - attack)) ** 1.2
+    )

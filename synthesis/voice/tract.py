@@ -16,7 +16,12 @@ from typing import Final
 import numpy as np
 from scipy import ndimage, signal
 
-from synthesis.voice.articulation import ASPIRATION_DAMPING, Articulation, articulation_sos
+from synthesis.voice.articulation import (
+    ASPIRATION_DAMPING,
+    Articulation,
+    articulation_sos,
+    turbulence_sos,
+)
 
 GLIDE_SECONDS: Final = 0.02
 """Time over which formants move from one class to the next (coarticulation)."""
@@ -108,6 +113,9 @@ def vocal_tract(
         damping = ASPIRATION_DAMPING if mean.voiced else 1.0
         sos = articulation_sos(mean, sample_rate, damping=damping)
         filter_runs(output, noise * weight, sos, gap=gap)
+        if mean.turbulence > 0 and not mean.voiced:
+            turbulent = noise * (weight * mean.turbulence)
+            filter_runs(output, turbulent, turbulence_sos(sample_rate), gap=gap)
     return output
 
 
