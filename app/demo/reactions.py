@@ -12,12 +12,17 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from experiment.design import CONDITIONS
 from synthesis.bundle import LaughModel
 from synthesis.model import Animation, Track
+
+if TYPE_CHECKING:
+    from experiment.config import StudyConfig
+    from synthesis.voice import VoiceName
 
 FPS = 25.0
 SAMPLE_RATE = 44100
@@ -63,7 +68,7 @@ def _speaking(text: str, voice: str, cache: Path) -> tuple[Track, np.ndarray, fl
 
 
 def _reaction(
-    condition: str, model: LaughModel, laugh_path: Path
+    condition: str, model: LaughModel, laugh_path: Path, voice: VoiceName
 ) -> tuple[Track, np.ndarray | None]:
     from synthesis.expressions import smile
     from synthesis.io import read_request
@@ -72,20 +77,23 @@ def _reaction(
     if condition.endswith("S"):
         return smile("amused", fps=FPS), None
     performed = perform(
-        read_request(laugh_path), model, fps=FPS, sample_rate=SAMPLE_RATE, idle=False
+        read_request(laugh_path), model, fps=FPS, sample_rate=SAMPLE_RATE, idle=False, voice=voice
     )
     return performed.motion(), performed.voice()
 
 
-def make_clip(condition: str, model: LaughModel, cache: Path) -> Clip:
-    """One condition's performance, from the English study's first riddle and reaction laughs."""
+def make_clip(
+    condition: str, model: LaughModel, cache: Path, *, config: StudyConfig | None = None
+) -> Clip:
+    """One condition's performance, from a study's first riddle and reaction laughs, laughed in
+    its laughter voice (``[agent] laugh_voice``); by default the English study's."""
     from app.demo.studies import STUDY
     from experiment.config import load_config
 
-    config = load_config(STUDY)
+    config = load_config(STUDY) if config is None else config
     speaks = condition.startswith("S")
     laugh = config.agent.speaks_laugh if speaks else config.agent.listens_laugh
-    reaction, laugh_sound = _reaction(condition, model, laugh)
+    reaction, laugh_sound = _reaction(condition, model, laugh, config.agent.laugh_voice)
     tracks: list[tuple[float, Track]] = []
     sounds: list[tuple[float, np.ndarray]] = []
     if speaks:
@@ -138,11 +146,12 @@ def render_reactions(model_path: Path, out: Path) -> tuple[Path, Path]:
     if video.is_file() and sheet.is_file():
         return video, sheet
     model = load_model(model_path)
-    clips = [make_clip(c, model, out / "speech-cache") for c in CONDITIONS]
+    config = load_config(STUDY)
+    clips = [make_clip(c, model, out / "speech-cache", config=config) for c in CONDITIONS]
     placements, audio, starts = _timeline(clips)
     total = sum(c.duration for c in clips)
     animation = compose(placements, fps=FPS, duration=total, idle=IdleMotion(7))
-    agent = build_agent(load_config(STUDY).agent.style)  # the study's agent
+    agent = build_agent(config.agent.style)  # the study's agent
     track = PoseTrack(agent, animation)
     renderer = OffscreenRenderer(agent, SIZE)
     camera = preset("front")
