@@ -3,7 +3,9 @@
 The continuity cost (eq. 8) of a join depends only on the two segments, never on the request,
 so for each pair of pseudo-phoneme classes (previous, current) a :class:`JoinTable` holds, made
 once per library and pair on first use, every ``C_cont(last_i, first_j)`` with, for each
-current candidate ``j``, the previous candidates in ascending order of that cost.
+current candidate ``j``, the previous candidates in ascending order of that cost. The first
+:data:`HEAD` of every row are stored together, apart from the rest: most walks end there, so
+a step reads one small block of memory instead of the start of every long row.
 
 A Viterbi step (:func:`best_predecessors`) is then additions and minima only. For candidate
 ``j`` it needs ``min_i c_i + w C_cont(i, j)`` (``w = 1 − γ``); walking ``j``'s predecessors from
@@ -11,7 +13,7 @@ the cheapest join, every predecessor not yet seen costs at least ``min_i c_i + w
 current one, so the walk stops as soon as that bound exceeds the best sum found. The result is
 the dense minimum over all pairs, the same value (the same additions) and the same index
 (equal sums: the lower index, as ``np.argmin``), after looking at a few dozen pairs per
-candidate instead of all of them (23 on average on the default library, of 420).
+candidate instead of all of them (25 on average on the default library, of 420).
 
 The walk is a loop, compiled by numba on first use (and cached on disk), as librosa does for
 its own loops; :func:`step_loop` is the same loop uncompiled, for tests.
@@ -22,32 +24,49 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
+
+HEAD: Final[int] = 32
+"""Predecessors per candidate stored in the head block of a :class:`JoinTable`."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
 class JoinTable:
     """The continuity costs from the candidates of one class to those of the next.
 
+    Row ``j`` of ``head_order`` then ``tail_order`` lists the previous candidates by ascending
+    join cost to current candidate ``j`` (ties: lower index first); ``head_costs`` then
+    ``tail_costs`` hold those costs, ``C_cont = ‖last_i − first_j‖²`` (eq. 8).
+
     Attributes
     ----------
-    order : np.ndarray [shape=(N_current, N_previous), dtype=int32]
-        Row ``j``: the previous candidates by ascending join cost to ``j`` (ties: lower index
-        first).
-    costs : np.ndarray [shape=(N_current, N_previous)]
-        Row ``j``: their join costs ``C_cont = ‖last_i − first_j‖²`` (eq. 8), ascending.
+    head_order : np.ndarray [shape=(N_current, H), dtype=int32]
+        The ``H = min(HEAD, N_previous)`` predecessors of cheapest join.
+    head_costs : np.ndarray [shape=(N_current, H)]
+    tail_order : np.ndarray [shape=(N_current, N_previous − H), dtype=int32]
+        The others.
+    tail_costs : np.ndarray [shape=(N_current, N_previous − H)]
     """
 
-    order: np.ndarray
-    costs: np.ndarray
+    head_order: np.ndarray
+    head_costs: np.ndarray
+    tail_order: np.ndarray
+    tail_costs: np.ndarray
 
     @property
     def shape(self) -> tuple[int, int]:
         """``(N_current, N_previous)``."""
-        rows, columns = self.order.shape
-        return int(rows), int(columns)
+        rows, head = self.head_order.shape
+        return int(rows), int(head + self.tail_order.shape[1])
+
+    def ranked(self) -> tuple[np.ndarray, np.ndarray]:
+        """Whole rows: the predecessors [shape=(N_current, N_previous)] and their costs."""
+        return (
+            np.hstack([self.head_order, self.tail_order]),
+            np.hstack([self.head_costs, self.tail_costs]),
+        )
 
 
 def join_costs(last: np.ndarray, first: np.ndarray) -> np.ndarray:
@@ -74,9 +93,17 @@ def join_table(last: np.ndarray, first: np.ndarray) -> JoinTable:
     costs = join_costs(last, first)
     order = np.argsort(costs, axis=1, kind="stable").astype(np.int32)
     ranked = np.take_along_axis(costs, order, axis=1)
-    for array in (order, ranked):
+    head = min(HEAD, order.shape[1])
+    parts = {
+        "head_order": order[:, :head],
+        "head_costs": ranked[:, :head],
+        "tail_order": order[:, head:],
+        "tail_costs": ranked[:, head:],
+    }
+    arrays = {name: np.ascontiguousarray(part) for name, part in parts.items()}
+    for array in arrays.values():
         array.setflags(write=False)
-    return JoinTable(order=order, costs=ranked)
+    return JoinTable(**arrays)
 
 
 def best_predecessors(
@@ -108,29 +135,44 @@ def best_predecessors(
     best = np.empty(n_current, dtype=np.int64)
     value = np.empty(n_current)
     walk = _compiled_step()
-    walk(table.order, table.costs, np.asarray(cost, np.float64), float(weight), extra, best, value)
+    arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
+    walk(arrays, np.asarray(cost, np.float64), float(weight), extra, best, value)
     return best, value
 
 
 def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
-    order: np.ndarray,
-    costs: np.ndarray,
+    table: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     cost: np.ndarray,
     weight: float,
     target: np.ndarray,
     best: np.ndarray,
     value: np.ndarray,
 ) -> None:
-    """The walk of :func:`best_predecessors` (``weight > 0``), filling ``best`` and ``value``."""
+    """The walk of :func:`best_predecessors` (``weight > 0``), filling ``best`` and ``value``.
+
+    ``table`` is ``(head_order, head_costs, tail_order, tail_costs)`` of a :class:`JoinTable`.
+    """
+    head_order, head_costs, tail_order, tail_costs = table
     floor = cost.min()
-    for j in range(order.shape[0]):
+    for j in range(head_order.shape[0]):
         top = np.inf
         arg = -1
-        for r in range(order.shape[1]):
-            join = weight * costs[j, r]
+        ended = False
+        for r in range(head_order.shape[1]):
+            join = weight * head_costs[j, r]
             if floor + join > top:  # no predecessor left can reach the best sum
+                ended = True
                 break
-            i = order[j, r]
+            i = head_order[j, r]
+            total = cost[i] + join
+            if total < top or (total == top and i < arg):
+                top = total
+                arg = i
+        for r in range(tail_order.shape[1] if ended else 0, tail_order.shape[1]):
+            join = weight * tail_costs[j, r]
+            if floor + join > top:
+                break
+            i = tail_order[j, r]
             total = cost[i] + join
             if total < top or (total == top and i < arg):
                 top = total

@@ -13,7 +13,13 @@ from synthesis.bundle import default_model
 from synthesis.corpus.grammar import CallSampler, episode_phonemes, subject_style
 from synthesis.headbrow import SegmentLibrary, select_segments
 from synthesis.headbrow.costs import continuity_cost
-from synthesis.headbrow.joins import best_predecessors, join_costs, join_table, step_loop
+from synthesis.headbrow.joins import (
+    HEAD,
+    best_predecessors,
+    join_costs,
+    join_table,
+    step_loop,
+)
 from synthesis.headbrow.online import OnlineSelection
 from synthesis.io import read_request
 from synthesis.model import LaughRequest, Phoneme
@@ -47,12 +53,14 @@ def grammar_laughs(rng: np.random.Generator, count: int) -> list[LaughRequest]:
 def test_a_join_table_holds_eq_8_in_ascending_order(rng: np.random.Generator) -> None:
     last, first = rng.normal(size=(40, 11)), rng.normal(size=(25, 11))
     table = join_table(last, first)
+    order, costs = table.ranked()
+    assert table.head_order.shape == (25, HEAD)
     direct = continuity_cost(last[None, :, :], first[:, None, :])
     np.testing.assert_allclose(join_costs(last, first), direct, rtol=1e-12)
-    np.testing.assert_allclose(table.costs, np.sort(direct, axis=1), rtol=1e-12)
-    np.testing.assert_array_equal(np.sort(table.order, axis=1), np.tile(np.arange(40), (25, 1)))
+    np.testing.assert_allclose(costs, np.sort(direct, axis=1), rtol=1e-12)
+    np.testing.assert_array_equal(np.sort(order, axis=1), np.tile(np.arange(40), (25, 1)))
     np.testing.assert_allclose(
-        np.take_along_axis(direct, table.order.astype(np.intp), axis=1), table.costs, rtol=1e-12
+        np.take_along_axis(direct, order.astype(np.intp), axis=1), costs, rtol=1e-12
     )
 
 
@@ -63,7 +71,7 @@ def test_a_step_equals_the_dense_minimum_over_every_pair(
     rng: np.random.Generator, weight: float, spread: float, compiled: bool
 ) -> None:
     for trial in range(40 if compiled else 8):
-        n_previous, n_current = rng.integers(1, 60, size=2)
+        n_previous, n_current = rng.integers(1, 3 * HEAD, size=2)
         points = clustered_points if trial % 2 else lambda g, n: g.normal(size=(n, 11))
         last, first = points(rng, n_previous), points(rng, n_current)
         cost = rng.exponential(spread, size=n_previous)
@@ -73,7 +81,8 @@ def test_a_step_equals_the_dense_minimum_over_every_pair(
             best, value = best_predecessors(table, cost, weight, target)
         else:
             best, value = np.empty(n_current, dtype=np.int64), np.empty(n_current)
-            step_loop(table.order, table.costs, cost, weight, target, best, value)
+            arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
+            step_loop(arrays, cost, weight, target, best, value)
         want_best, want_value = dense_predecessors(last, first, cost, weight)
         np.testing.assert_allclose(value, want_value + target, rtol=1e-12, atol=1e-12)
         np.testing.assert_array_equal(best, want_best)
