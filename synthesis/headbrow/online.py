@@ -51,6 +51,9 @@ class OnlineSelection:
         self._durations = np.array([p.duration for p in request.phonemes])
         self._decided: list[int] = []
         self._back: list[np.ndarray] = []
+        self._ancestors = np.zeros((0, 0), dtype=np.int64)
+        """Row s: the candidate of undecided phoneme ``n_decided + s`` that each candidate of
+        the newest forward step descends from."""
         self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
         self._cost = self._targets[0]
         self.forward_steps = 0
@@ -122,14 +125,24 @@ class OnlineSelection:
         self.forward_steps += 1
 
     def _commit_merged(self) -> None:
-        """Commit the steps where every survivor path of the newest step has merged."""
-        survivors = np.arange(self._cost.size)
-        step = len(self._back)
-        while step > len(self._decided) and survivors.size > 1:
-            survivors = np.unique(self._back[step - 1][survivors])
-            step -= 1
-        if survivors.size == 1 and step >= len(self._decided):
-            self._backtrack(int(survivors[0]), step)
+        """Commit the steps where every survivor path of the newest step has merged.
+
+        The ancestors of the newest step's candidates at each undecided step are carried
+        forward one gather per step; a step is merged when its row holds one candidate, and
+        then so is every earlier one.
+        """
+        back = self._back[-1]  # into step len(back) - 1, the newest step's predecessor
+        rows = [self._ancestors[:, back]] if self._ancestors.shape[0] else []
+        if len(self._back) - 1 >= len(self._decided):
+            rows.append(back[None, :])
+        if self._cost.size == 1:  # a single candidate: the newest step is decided too
+            rows.append(np.zeros((1, 1), dtype=np.int64))
+        self._ancestors = np.vstack(rows) if rows else np.zeros((0, back.size), np.int64)
+        merged = np.flatnonzero(np.all(self._ancestors == self._ancestors[:, :1], axis=1))
+        if merged.size:
+            last = int(merged[-1]) + 1
+            self._decided.extend(int(v) for v in self._ancestors[:last, 0])
+            self._ancestors = self._ancestors[last:]
 
     def _backtrack(self, local: int, step: int) -> None:
         """Commit ``local`` at ``step`` and its ancestors down to the first undecided step."""

@@ -164,3 +164,28 @@ def test_viterbi_equals_the_reference_on_random_requests(rng: np.random.Generato
         assert select_segments(library, request, gamma=gamma).indices == want
         online = OnlineSelection(library, request, gamma=gamma)
         assert tuple(online.index(k) for k in range(len(request.phonemes))) == want
+
+
+def test_online_choices_equal_the_offline_ones_through_a_single_candidate(
+    rng: np.random.Generator,
+) -> None:
+    counts = {"silence": 50, "click": 1, "a": 40}  # every path passes the one click
+    labels = [label for label, n in counts.items() for _ in range(n)]
+    library = SegmentLibrary(
+        frames=rng.normal(size=(2 * len(labels), 11)),
+        offsets=np.arange(0, 2 * len(labels) + 1, 2),
+        durations=rng.uniform(0.04, 0.6, size=len(labels)),
+        labels=np.array(labels),
+        intensities=rng.uniform(size=len(labels)),
+        scales=np.ones(11),
+    )
+    for _ in range(10):
+        chosen = rng.choice(list(counts), size=12)
+        durations = rng.uniform(0.03, 0.7, size=12)
+        request = LaughRequest(tuple(map(Phoneme, chosen.tolist(), durations.tolist())))
+        online = OnlineSelection(library, request)
+        decided = []
+        for k in range(12):
+            decided.append(online.index(k))
+            online.advance()
+        assert tuple(decided) == select_segments(library, request).indices
