@@ -21,7 +21,7 @@ import numpy as np
 from synthesis.audio import resample
 from synthesis.bundle import LaughModel
 from synthesis.errors import SynthesisError
-from synthesis.lipjaw.model import Smoother
+from synthesis.lipjaw.model import DEFAULT_SMOOTHER, Smoother
 from synthesis.model import Animation, LaughRequest
 from synthesis.realize import RealizeReport, SelectionMethod, realize_with_report
 from synthesis.transcription.recording import LaughRecording
@@ -75,7 +75,7 @@ def perform(
     sample_rate: int | None = 44100,
     seed: int = 0,
     selection: SelectionMethod = "viterbi",
-    smoother: Smoother = "boundary",
+    smoother: Smoother = DEFAULT_SMOOTHER,
     idle: bool = True,
     voice: VoiceName = DEFAULT_VOICE,
     room: Room = "small",

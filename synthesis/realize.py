@@ -22,7 +22,7 @@ from typing import Any, Literal
 
 from synthesis.bundle import LaughModel
 from synthesis.headbrow.select import scored_selection
-from synthesis.lipjaw.model import Smoother
+from synthesis.lipjaw.model import DEFAULT_SMOOTHER, Smoother
 from synthesis.model import Animation, LaughRequest
 from synthesis.stream import LaughStream
 
@@ -58,7 +58,7 @@ def realize_with_report(
     *,
     fps: float = 25.0,
     selection: SelectionMethod = "viterbi",
-    smoother: Smoother = "boundary",
+    smoother: Smoother = DEFAULT_SMOOTHER,
     seed: int = 0,
     idle: bool = True,
 ) -> tuple[Animation, RealizeReport]:
@@ -94,7 +94,7 @@ def realize(
     *,
     fps: float = 25.0,
     selection: SelectionMethod = "viterbi",
-    smoother: Smoother = "boundary",
+    smoother: Smoother = DEFAULT_SMOOTHER,
     seed: int = 0,
     idle: bool = True,
 ) -> Animation:
@@ -108,7 +108,7 @@ def realize(
     fps : float
     selection : {"viterbi", "greedy"}
         Exact minimum of the paper's eq. 4, or its greedy real-time approximation.
-    smoother : {"boundary", "mlpg"}
+    smoother : {"articulatory", "boundary", "mlpg"}
     seed : int
         Seeds the natural contour of a request without prosody, Perlin noise and idle motion.
     idle : bool

@@ -4,8 +4,10 @@
 each frame's lip/jaw context θ and classes, the Duchenne face and idle motion (pure functions
 of time, all cheap) — and then computes frames as the laugh's time advances:
 
-1. lips and jaw: the contextual Gaussian means of those frames (MLPG, which solves for the
-   whole trajectory, is computed at the start instead);
+1. lips and jaw: the whole laugh's trajectory, computed at the start (the articulatory
+   smoother, the default, runs its dynamics forward and backward over the laugh, and MLPG
+   solves for all of it; a fraction of a millisecond), or with ``smoother="boundary"`` the
+   contextual Gaussian means of those frames;
 2. head and eyebrows: segments are chosen while the laugh plays
    (:class:`~synthesis.headbrow.online.OnlineSelection`): a choice is committed once no later
    phoneme can change the minimum of eq. 4, and frames are sampled once their segments are
@@ -44,7 +46,7 @@ from synthesis.layers import (
     duchenne_face,
     duchenne_mouth,
 )
-from synthesis.lipjaw.model import Smoother
+from synthesis.lipjaw.model import DEFAULT_SMOOTHER, Smoother, check_smoother
 from synthesis.model import LaughRequest, check_fps, check_seed
 from synthesis.voice.contour import with_prosody
 
@@ -58,7 +60,7 @@ class StreamOptions:
 
     fps: float = 25.0
     selection: str = "greedy"
-    smoother: Smoother = "boundary"
+    smoother: Smoother = DEFAULT_SMOOTHER
     seed: int = 0
     """Seeds the natural contour (for a request without prosody), Perlin noise and idle."""
     idle: bool = True
@@ -67,8 +69,7 @@ class StreamOptions:
         object.__setattr__(self, "fps", check_fps(self.fps))
         if self.selection not in SELECTION_METHODS:
             raise SynthesisError(f"selection={self.selection!r} must be 'viterbi' or 'greedy'")
-        if self.smoother not in ("boundary", "mlpg"):
-            raise SynthesisError(f"smoother={self.smoother!r} must be 'boundary' or 'mlpg'")
+        check_smoother(self.smoother)
         object.__setattr__(self, "seed", check_seed(self.seed))
 
 
@@ -85,7 +86,7 @@ class LaughStream:
         start in about a millisecond, so no frame waits; ``viterbi`` gives the exact minimum of
         eq. 4 online, committing choices as the dynamic programme's survivors merge, at the cost
         of a longer first frame and forward steps spread over the frames.
-    smoother : {"boundary", "mlpg"}
+    smoother : {"articulatory", "boundary", "mlpg"}
     seed : int
     idle : bool
         Add blinks, breathing and small head motion.
@@ -106,7 +107,7 @@ class LaughStream:
         *,
         fps: float = 25.0,
         selection: str = "greedy",
-        smoother: Smoother = "boundary",
+        smoother: Smoother = DEFAULT_SMOOTHER,
         seed: int = 0,
         idle: bool = True,
     ) -> None:
@@ -119,7 +120,7 @@ class LaughStream:
         self.times = np.arange(self.n_frames) / self.fps
         self._lips = model.lipjaw.inputs(self.request, self.times, seed=options.seed)
         self._lip_values = None
-        if smoother == "mlpg":
+        if smoother != "boundary":  # a whole-laugh trajectory, computed at the start
             self._lip_values = model.lipjaw.trajectory(self._lips, fps=self.fps, smoother=smoother)
         self.selection = OnlineSelection(model.headbrow, self.request, method=selection)
         if selection == "greedy":

@@ -45,9 +45,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--smoother",
-        choices=("boundary", "mlpg"),
-        default="boundary",
-        help="lip/jaw trajectory: boundary-smoothed means or MLPG",
+        choices=("articulatory", "boundary", "mlpg"),
+        default="articulatory",
+        help="lip/jaw trajectory: the class means followed by critically damped articulators "
+        "(default), the means cross-faded at boundaries, or MLPG",
     )
     parser.add_argument("--intensity", type=float, help="override the request's intensity (0-1)")
     parser.add_argument(

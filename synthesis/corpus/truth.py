@@ -2,11 +2,17 @@
 
 Lip and jaw
     Five articulatory latents — jaw opening J, lip spread S, rounding R, upper-lip raise U,
-    lip-corner raise Z — follow, per pseudo-phoneme class c, a contextual Gaussian model
-    ``latent_t = A_c θ_t + b_c + subject offset + smooth noise``, with the context
-    θ_t = (energy level, voicing, log-pitch) of :func:`truth_context`. A fixed mixing matrix
-    maps the latents to the 22 lip/jaw FAPs, so the FAP-level truth is ``W_c = M A_c`` and
-    ``μ_c = M b_c``: exactly the model of the paper's eq. 1–2 that training must recover.
+    lip-corner raise Z — have, per pseudo-phoneme class c, a target given by a contextual
+    Gaussian model ``target_t = A_c θ_t + b_c``, with the context θ_t = (energy level, voicing,
+    log-pitch) of :func:`truth_context`. Like real articulators the latents do not jump to a
+    new class's target at a boundary: they follow it through critically damped second-order
+    dynamics (time constant :data:`ARTICULATOR_SECONDS`) run forward and backward in time, so
+    the motion is continuous, anticipates the next target as much as it carries over the last
+    (coarticulation) and never overshoots; the latents' smooth noise, the motor commands', goes
+    through the same dynamics. Subject offsets, and a face tracker's white noise, are added. A
+    fixed mixing matrix maps the latents to the 22 lip/jaw FAPs, so the FAP-level targets are
+    ``W_c = M A_c`` and ``μ_c = M b_c``: the model of the paper's eq. 1–2 that training must
+    recover, seen through the articulators' dynamics.
 Head and eyebrows
     A slow Ornstein–Uhlenbeck baseline plus, for each segment, a pulse ``amplitude_c · g(u)``
     (u the normalised time in the segment, g a skewed half-sine that starts and ends at 0, so
@@ -21,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from synthesis.faps import EYEBROW_CHANNELS, HEAD_CHANNELS, LIP_JAW_CHANNELS
+from synthesis.lipjaw.smoothing import critically_damped
 from synthesis.model import LaughRequest, Prosody
 from synthesis.phonemes import PHONEMES, VOICED
 
@@ -77,6 +84,9 @@ LATENT_NOISE_SD = np.array([25.0, 8.0, 5.0, 8.0, 8.0])
 LATENT_NOISE_RHO = 0.8
 """AR(1) coefficient of the latent noise per 25-fps frame (rescaled for other rates)."""
 SUBJECT_SD = np.array([20.0, 10.0, 5.0, 8.0, 15.0])
+ARTICULATOR_SECONDS = 0.02
+"""Time constant τ of the lips' and jaw's critically damped dynamics toward their targets
+(each direction; the zero-phase response to a step rises 10–90 % in about 120 ms)."""
 TRACKER_NOISE_SD = 3.0
 """White noise on every FAP (FAPU), as a face tracker adds."""
 
@@ -144,6 +154,7 @@ class CorpusTruth:
             "subject_offsets": self.subject_offsets,
             "head_brow_amplitude": self.head_brow_amplitude,
             "head_brow_skew": self.head_brow_skew,
+            "articulator_seconds": np.array(ARTICULATOR_SECONDS),
             "mixing": MIXING,
             "phonemes": np.array(PHONEMES),
             "lip_channels": np.array(LIP_JAW_CHANNELS),
@@ -224,11 +235,17 @@ def lip_jaw_motion(
     times = np.arange(n_frames) / fps
     theta = truth_context(prosody, times)
     classes = frame_classes(request, times)
-    mean = np.einsum("tdc,tc->td", truth.lip_W[classes], theta) + truth.lip_mu[classes]
+    target = np.einsum("tdc,tc->td", truth.lip_W[classes], theta) + truth.lip_mu[classes]
     rho = LATENT_NOISE_RHO ** (25.0 / fps)
     latent_noise = _ar1(rng, n_frames, LATENT_NOISE_SD, rho)
-    tracker = rng.normal(0.0, TRACKER_NOISE_SD, size=mean.shape)
-    return mean + truth.subject_offsets[subject] + latent_noise @ MIXING.T + tracker
+    # The noise is the motor commands': the articulators smooth it as they smooth the targets.
+    lips = articulate(target + latent_noise @ MIXING.T, fps) + truth.subject_offsets[subject]
+    return lips + rng.normal(0.0, TRACKER_NOISE_SD, size=lips.shape)
+
+
+def articulate(target: np.ndarray, fps: float, seconds: float = ARTICULATOR_SECONDS) -> np.ndarray:
+    """Articulators following ``target`` [shape=(T, d)]: critically damped, zero phase."""
+    return critically_damped(target, fps, seconds)
 
 
 def _pulses(

@@ -3,11 +3,15 @@
 For each subject, every candidate is trained on the other subjects' episodes and predicts the
 held-out subject's lip/jaw FAPs from its segmentation and prosody. Scores over all held-out
 frames: RMSE over frames and the 22 channels (FAPU), and Pearson r per channel averaged over
-the channels. Training reuses per-subject sufficient statistics (one pass over the corpus), merged
-for each fold; a second pass predicts.
+the channels; and how smooth the motion is: ``jump``, the frame-to-frame change at phoneme
+boundaries (RMS over the channels, mean over the boundaries, FAPU), and ``jerk``, the RMS third
+difference over frames and channels (FAPU per frame³ at the corpus's frame rate). The same two
+measures of the held-out motion itself are given as ``truth``. Training reuses per-subject
+sufficient statistics (one pass over the corpus), merged for each fold; a second pass predicts.
 
 Candidates (the JSON keys)
     ``cgm``: the CGM as shipped (boundary smoothing); ``cgm_mlpg``: the same with MLPG;
+    ``cgm_articulatory``: the same class means followed through critically damped dynamics;
     ``cgm_unsmoothed``: the same without cross-fades (class switches at the boundary frame);
     ``phoneme_mean``: each phoneme's mean pose; ``global_linear``: one linear regression on the
     same context for every phoneme; ``intensity_threshold``: in the spirit of Niewiadomski &
@@ -30,6 +34,7 @@ from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS
 from synthesis.lipjaw.fit import global_regression
 from synthesis.lipjaw.model import LipJawModel, Smoother, fit_cgm, set_learned
+from synthesis.lipjaw.smoothing import ARTICULATOR_SECONDS
 from synthesis.lipjaw.statistics import CGMStatistics
 
 Progress = Callable[[str], None]
@@ -43,12 +48,14 @@ class Candidate:
     template: LipJawModel
     smoother: Smoother = "boundary"
     global_fit: bool = False
+    articulator_seconds: float = ARTICULATOR_SECONDS
 
 
 def standard_candidates() -> list[Candidate]:
     """The shipped CGM, its MLPG and unsmoothed variants, and the three baselines."""
     return [
         Candidate("cgm", LipJawModel()),
+        Candidate("cgm_articulatory", LipJawModel(), smoother="articulatory"),
         Candidate("cgm_mlpg", LipJawModel(), smoother="mlpg"),
         Candidate("cgm_unsmoothed", LipJawModel(boundary_seconds=0.0)),
         Candidate("phoneme_mean", LipJawModel(context="none")),
@@ -83,14 +90,47 @@ def fit_candidate(candidate: Candidate, stats: CGMStatistics) -> LipJawModel:
 
 
 @dataclass
+class Smoothness:
+    """Streaming accumulators of the jump at phoneme boundaries and of the jerk."""
+
+    jump_sum: float = 0.0
+    jumps: int = 0
+    jerk_sse: float = 0.0
+    jerk_n: int = 0
+
+    def add(self, values: np.ndarray, boundaries: np.ndarray) -> None:
+        """``values`` [shape=(T, d)]; ``boundaries``: frames that start a new phoneme."""
+        steps = np.sqrt(np.mean(np.diff(values, axis=0) ** 2, axis=1))  # step into frame t + 1
+        inside = boundaries[(boundaries >= 1) & (boundaries < values.shape[0])]
+        self.jump_sum += float(steps[inside - 1].sum())
+        self.jumps += inside.size
+        if values.shape[0] > 3:
+            third = np.diff(values, n=3, axis=0)
+            self.jerk_sse += float((third**2).sum())
+            self.jerk_n += third.size
+
+    def result(self) -> dict[str, float]:
+        return {
+            "jump": self.jump_sum / max(self.jumps, 1),
+            "jerk": float(np.sqrt(self.jerk_sse / max(self.jerk_n, 1))),
+        }
+
+
+@dataclass
 class Scores:
-    """Streaming accumulators of squared error and of the per-channel correlation sums."""
+    """Streaming accumulators of squared error, of the per-channel correlation sums and of the
+    prediction's smoothness."""
 
     sse: float = 0.0
     n: int = 0
     sums: np.ndarray = field(default_factory=lambda: np.zeros((5, len(LIP_JAW_CHANNELS))))
+    smoothness: Smoothness = field(default_factory=Smoothness)
 
-    def add(self, truth: np.ndarray, predicted: np.ndarray) -> None:
+    def add(
+        self, truth: np.ndarray, predicted: np.ndarray, boundaries: np.ndarray | None = None
+    ) -> None:
+        if boundaries is not None:
+            self.smoothness.add(predicted, boundaries)
         self.sse += float(((truth - predicted) ** 2).sum())
         self.n += truth.shape[0]
         self.sums += np.stack(
@@ -113,6 +153,7 @@ class Scores:
         return {
             "rmse": float(np.sqrt(self.sse / (n * len(LIP_JAW_CHANNELS)))),
             "r": float(r.mean()),
+            **self.smoothness.result(),
         }
 
 
@@ -140,11 +181,23 @@ def _merge(stats: Iterable[CGMStatistics]) -> CGMStatistics:
     return merged
 
 
-def _predict(model: LipJawModel, episode: Episode, smoother: Smoother) -> tuple[np.ndarray, ...]:
+def _predict(model: LipJawModel, episode: Episode, candidate: Candidate) -> tuple[np.ndarray, ...]:
     truth = episode.motion.select(LIP_JAW_CHANNELS).values
-    predicted = model.predict(episode.request, fps=episode.motion.fps, smoother=smoother).values
+    predicted = model.predict(
+        episode.request,
+        fps=episode.motion.fps,
+        smoother=candidate.smoother,
+        articulator_seconds=candidate.articulator_seconds,
+    ).values
     n = min(truth.shape[0], predicted.shape[0])
     return truth[:n], predicted[:n]
+
+
+def boundary_frames(episode: Episode) -> np.ndarray:
+    """The frames that show the first instant of a new phoneme (frame i shows t = i / fps)."""
+    fps = episode.motion.fps
+    inner = np.asarray(episode.request.boundaries[1:-1])
+    return np.unique(np.ceil(inner * fps - 1e-9).astype(int))
 
 
 def loso_scores(
@@ -164,6 +217,7 @@ def loso_scores(
         corpus, {c.template.context for c in candidates}, progress=progress
     )
     scores = {c.name: Scores() for c in candidates}
+    held_out = Smoothness()
     for subject in corpus.subject_ids:
         fitted = {}
         for candidate in candidates:
@@ -173,12 +227,16 @@ def loso_scores(
                 raise SynthesisError(f"{corpus.root}: only subject {subject!r} has episodes")
             fitted[candidate.name] = fit_candidate(candidate, _merge(others))
         for episode in corpus.episodes(subjects={subject}):
+            boundaries = boundary_frames(episode)
+            held_out.add(episode.motion.select(LIP_JAW_CHANNELS).values, boundaries)
             for candidate in candidates:
-                truth, predicted = _predict(fitted[candidate.name], episode, candidate.smoother)
-                scores[candidate.name].add(truth, predicted)
+                truth, predicted = _predict(fitted[candidate.name], episode, candidate)
+                scores[candidate.name].add(truth, predicted, boundaries)
             if progress is not None:
                 progress(episode.id)
-    return {name: score.result() for name, score in scores.items()}
+    result: dict[str, dict[str, float]] = {name: s.result() for name, s in scores.items()}
+    result["truth"] = held_out.result()
+    return result
 
 
 def evaluate_lipjaw(corpus_dir: str | Path, *, progress: Progress | None = None) -> dict[str, Any]:
@@ -203,11 +261,17 @@ def evaluate_lipjaw(corpus_dir: str | Path, *, progress: Progress | None = None)
 
 
 def scores_table(result: Mapping[str, Mapping[str, float]]) -> str:
-    """A readable table of ``{name: {"rmse", "r"}}``."""
+    """A readable table of ``{name: {"rmse", "r", "jump", "jerk"}}`` (``truth``: the last two)."""
     width = max(len(name) for name in result)
-    lines = [f"{'model':<{width}}  {'RMSE (FAPU)':>11}  {'r':>6}"]  # the docs' table
+    header = f"{'model':<{width}}  {'RMSE (FAPU)':>11}  {'r':>6}  {'jump':>6}  {'jerk':>6}"
+    lines = [header]  # the docs' table
     for name, score in result.items():
-        lines.append(f"{name:<{width}}  {score['rmse']:>11.2f}  {score['r']:>6.3f}")
+        rmse = f"{score['rmse']:>11.2f}" if "rmse" in score else f"{'-':>11}"
+        r = f"{score['r']:>6.3f}" if "r" in score else f"{'-':>6}"
+        smooth = "".join(
+            f"  {score[k]:>6.2f}" if k in score else f"  {'-':>6}" for k in ("jump", "jerk")
+        )
+        lines.append(f"{name:<{width}}  {rmse}  {r}{smooth}")
     return "\n".join(lines)
 
 
@@ -226,6 +290,15 @@ def setting_candidates() -> list[Candidate]:
     ]
     candidates += [
         Candidate(f"boundary_seconds={b:g}", LipJawModel(boundary_seconds=b))
-        for b in (0.0, 0.01, 0.02, 0.04)
+        for b in (0.0, 0.01, 0.02, 0.04, 0.08)
+    ]
+    candidates += [
+        Candidate(
+            f"articulator_seconds={tau:g}",
+            LipJawModel(),
+            smoother="articulatory",
+            articulator_seconds=tau,
+        )
+        for tau in (0.006, 0.009, 0.012, 0.015, 0.02, 0.025)
     ]
     return candidates

@@ -1,11 +1,14 @@
 """Parameter recovery of the lip/jaw CGM on a simulated corpus (its ``truth.npz``).
 
-The simulator draws lip/jaw motion from a known CGM (:mod:`synthesis.corpus.truth`). Within a
-class some context columns are nearly collinear (voicing is always 1 inside a vowel, and the
-energy level varies little), so the raw gains W are poorly identified while the predicted means
-are not. Recovery therefore compares the fitted μ̂(θ_t) with the true μ(θ_t) at every frame of
-the corpus, the true mean including the frame-weighted average of the subjects' offsets (which
-a subject-independent model absorbs into its offset).
+The simulator draws lip/jaw motion from a known CGM whose targets the articulators follow
+through critically damped dynamics (:mod:`synthesis.corpus.truth`). Within a class some context
+columns are nearly collinear (voicing is always 1 inside a vowel, and the energy level varies
+little), so the raw gains W are poorly identified while the predicted motion is not. Recovery
+therefore compares, at every frame of the corpus, the fitted model's synthesis (its default
+smoother) with the noise-free true motion — the true targets μ(θ_t) through the truth's
+articulator dynamics (none for a truth file that does not give them) — the true motion
+including the frame-weighted average of the subjects' offsets (which a subject-independent model
+absorbs into its offset).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from synthesis.corpus import open_corpus
 from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS
 from synthesis.lipjaw.model import LipJawModel
+from synthesis.lipjaw.smoothing import critically_damped
 from synthesis.phonemes import PHONEMES
 
 TRUTH_KEYS = ("lip_W", "lip_mu", "subject_offsets")
@@ -38,6 +42,8 @@ def _load_truth(path: Path, n_subjects: int) -> dict[str, np.ndarray]:
     try:
         with np.load(path, allow_pickle=False) as data:
             truth = {key: np.asarray(data[key], dtype=float) for key in TRUTH_KEYS}
+            seconds = data.get("articulator_seconds", 0.0)
+            truth["articulator_seconds"] = np.asarray(seconds, dtype=float)
     except (OSError, ValueError, KeyError, EOFError) as error:
         raise SynthesisError(f"{path}: unreadable corpus truth ({error})") from None
     k, d = len(PHONEMES), len(LIP_JAW_CHANNELS)
@@ -49,7 +55,7 @@ def _load_truth(path: Path, n_subjects: int) -> dict[str, np.ndarray]:
 
 
 def recovery(corpus_dir: str | Path, truth_file: Path) -> dict[str, Any]:
-    """How well the shipped CGM, fitted on the whole corpus, recovers the true means.
+    """How well the shipped CGM, fitted on the whole corpus, recovers the true motion.
 
     Returns
     -------
@@ -72,9 +78,11 @@ def recovery(corpus_dir: str | Path, truth_file: Path) -> dict[str, Any]:
         times = np.arange(episode.motion.n_frames) / episode.motion.fps
         classes = frame_classes(episode.request, times)
         theta = truth_context(episode.request.prosody, times)  # type: ignore[arg-type]
-        true_mean = np.einsum("tdc,tc->td", truth["lip_W"][classes], theta)
-        true_mean += truth["lip_mu"][classes]
-        fitted = np.einsum("tdc,tc->td", model.W_[classes], theta) + model.mu_[classes]
+        target = np.einsum("tdc,tc->td", truth["lip_W"][classes], theta)
+        target += truth["lip_mu"][classes]
+        seconds = float(truth["articulator_seconds"])
+        true_mean = critically_damped(target, episode.motion.fps, seconds)
+        fitted = model.predict(episode.request, fps=episode.motion.fps).values
         np.add.at(error_sum, classes, fitted - true_mean)
         np.add.at(error_sq, classes, ((fitted - true_mean) ** 2).sum(axis=1))
         np.add.at(subject_frames[:, subject_index[episode.subject]], classes, 1.0)

@@ -9,7 +9,8 @@ CGMStatistics
 fit_cgm
     Statistics → a fitted :class:`LipJawModel` (eq. 3 with ridge and back-off to pooled models).
 LipJawModel
-    ``fit(episodes)`` and ``predict(request, fps=..., smoother="boundary" | "mlpg")``.
+    ``fit(episodes)`` and ``predict(request, fps=..., smoother=...)``: "articulatory" (the
+    default), "boundary" or "mlpg".
 mlpg
     Maximum-likelihood trajectory generation with static and velocity features (banded solve).
 CONTEXT_KINDS, DEFAULT_CONTEXT

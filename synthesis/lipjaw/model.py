@@ -24,13 +24,23 @@ from synthesis.lipjaw.context import (
     context_size,
 )
 from synthesis.lipjaw.fit import CGMParameters, solve_cgm
-from synthesis.lipjaw.smoothing import FrameClasses, blend, frame_classes, mlpg
+from synthesis.lipjaw.smoothing import (
+    ARTICULATOR_SECONDS,
+    FrameClasses,
+    blend,
+    critically_damped,
+    frame_classes,
+    mlpg,
+)
 from synthesis.lipjaw.statistics import CGMStatistics
 from synthesis.model import LaughRequest, Track, check_fps
 from synthesis.phonemes import PHONEMES
 from synthesis.voice.contour import request_prosody
 
-Smoother = Literal["boundary", "mlpg"]
+Smoother = Literal["boundary", "articulatory", "mlpg"]
+SMOOTHERS: tuple[Smoother, ...] = ("boundary", "articulatory", "mlpg")
+DEFAULT_SMOOTHER: Smoother = "articulatory"
+"""Chosen by held-out error and smoothness (docs/lip-jaw-model.md, section 4)."""
 DEFAULT_RIDGE = 0.1
 DEFAULT_PRIOR_FRAMES = 5.0
 DEFAULT_BOUNDARY_SECONDS = 0.02
@@ -198,8 +208,9 @@ class LipJawModel:
         request: LaughRequest,
         *,
         fps: float,
-        smoother: Smoother = "boundary",
+        smoother: Smoother = DEFAULT_SMOOTHER,
         seed: int = 0,
+        articulator_seconds: float = ARTICULATOR_SECONDS,
     ) -> Track:
         """The 22 lip/jaw FAPs (FAPU) of ``request``; frame i shows time i / fps.
 
@@ -209,8 +220,10 @@ class LipJawModel:
             Its prosody drives θ; without one, the natural contour of ``seed`` does
             (:func:`synthesis.voice.with_prosody`, the contour the voice renders for that seed).
         fps : float
-        smoother : {"boundary", "mlpg"}
+        smoother : {"boundary", "articulatory", "mlpg"}
         seed : int
+        articulator_seconds : float
+            The ``articulatory`` smoother's time constant.
 
         Returns
         -------
@@ -220,17 +233,29 @@ class LipJawModel:
         self._require_fitted()
         fps = check_fps(fps)
         times = np.arange(round(request.duration * fps)) / fps
-        values = self.trajectory(self.inputs(request, times, seed=seed), fps=fps, smoother=smoother)
+        inputs = self.inputs(request, times, seed=seed)
+        values = self.trajectory(
+            inputs, fps=fps, smoother=smoother, articulator_seconds=articulator_seconds
+        )
         units = [channel_unit(c) for c in LIP_JAW_CHANNELS]
         return Track.from_names(fps, LIP_JAW_CHANNELS, units, values)
 
     def trajectory(
-        self, inputs: LipJawInputs, *, fps: float, smoother: Smoother = "boundary"
+        self,
+        inputs: LipJawInputs,
+        *,
+        fps: float,
+        smoother: Smoother = DEFAULT_SMOOTHER,
+        articulator_seconds: float = ARTICULATOR_SECONDS,
     ) -> np.ndarray:
-        """Lip/jaw values of prepared ``inputs`` [shape=(T, d)]: boundary-smoothed or MLPG."""
+        """Lip/jaw values of prepared ``inputs`` [shape=(T, d)]: boundary-smoothed,
+        articulatory or MLPG (:mod:`synthesis.lipjaw.smoothing`)."""
         self._require_fitted()
-        if smoother not in ("boundary", "mlpg"):
-            raise SynthesisError(f"smoother={smoother!r} must be 'boundary' or 'mlpg'")
+        check_smoother(smoother)
+        if smoother == "articulatory":
+            own = inputs.frames.own
+            targets = self.means(inputs.theta, FrameClasses(own, own, np.zeros(own.size)))
+            return critically_damped(targets, fps, articulator_seconds)
         values = self.means(inputs.theta, inputs.frames)
         if smoother == "mlpg" and len(values):
             values = self._trajectory(values, inputs.theta, inputs.frames, fps)
@@ -276,6 +301,13 @@ class LipJawModel:
         for key, value in checked.learned.items():
             setattr(model, f"{key}_", value)
         return model
+
+
+def check_smoother(smoother: str) -> Smoother:
+    """``smoother`` if it is one of :data:`SMOOTHERS`, else :class:`SynthesisError`."""
+    if smoother not in SMOOTHERS:
+        raise SynthesisError(f"smoother={smoother!r} must be one of {', '.join(SMOOTHERS)}")
+    return smoother
 
 
 def fit_cgm(

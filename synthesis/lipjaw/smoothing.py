@@ -5,6 +5,12 @@
     raised-cosine blend of the two neighbouring phonemes' μ(θ_t) (half each at the boundary), so
     the mouth never jumps between classes. The blend is computed in continuous time, so it looks
     the same at any frame rate.
+``articulatory``
+    Each frame's mean is its own phoneme's μ(θ_t), switching classes at the boundary; the lips
+    and jaw then follow these targets through critically damped second-order dynamics run
+    forward and backward in time (:func:`critically_damped`, time constant
+    :data:`ARTICULATOR_SECONDS`), as articulators do: continuous, coarticulated both ways, no
+    overshoot, no lag behind the sound.
 ``mlpg``
     Maximum-likelihood parameter generation (Tokuda et al. 2000): the trajectory c maximising
     N(c; μ_x, Σ_x) N(D c; μ_Δ, Σ_Δ) over the whole laugh, with D the velocity window and
@@ -21,6 +27,10 @@ import numpy as np
 from scipy.linalg import solveh_banded
 
 from synthesis.model import LaughRequest
+
+ARTICULATOR_SECONDS = 0.015
+"""Time constant of the ``articulatory`` smoother, chosen by held-out error and smoothness on the
+simulated corpus (docs/lip-jaw-model.md, section 4)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -145,3 +155,22 @@ def mlpg(
     for channel in range(d):
         out[:, channel] = solveh_banded(bands[channel], rhs[:, channel], check_finite=False)
     return out
+
+
+def critically_damped(values: np.ndarray, fps: float, seconds: float) -> np.ndarray:
+    """``values`` [shape=(T, d)] followed by critically damped dynamics, in zero phase.
+
+    A critically damped second-order system is two identical first-order lags in cascade,
+    ``x_t = α x_{t-1} + (1 − α) u_t`` with α = exp(−1 / (τ fps)), τ = ``seconds``; it is run
+    forward and then backward (no lag), starting and ending at rest on the first and last
+    values. A step's response is continuous and monotone: no overshoot.
+    """
+    from scipy.signal import filtfilt
+
+    if values.shape[0] < 2 or seconds <= 0:
+        return values.copy()
+    alpha = float(np.exp(-1.0 / (seconds * fps)))
+    numerator = [(1.0 - alpha) ** 2]
+    denominator = [1.0, -2.0 * alpha, alpha**2]
+    pad = min(values.shape[0] - 1, int(np.ceil(8 * seconds * fps)))
+    return filtfilt(numerator, denominator, values, axis=0, padtype="constant", padlen=pad)

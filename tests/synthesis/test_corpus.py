@@ -82,7 +82,7 @@ def test_loader_streams_episodes_with_praat_prosody(small_corpus: Path) -> None:
 
 
 def test_motion_follows_the_hidden_model(default_corpus: Path) -> None:
-    """Least squares on the corpus predicts the lip/jaw truth closely for well-sampled classes."""
+    """Least squares on the corpus predicts the lip/jaw targets closely for well-sampled classes."""
     corpus = open_corpus(default_corpus)
     truth = np.load(default_corpus / "truth.npz", allow_pickle=False)
     frames: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
@@ -92,14 +92,18 @@ def test_motion_follows_the_hidden_model(default_corpus: Path) -> None:
         theta = truth_context(episode.request.prosody, times)
         classes = frame_classes(episode.request, times)
         lips = episode.motion.values[:, :22]
+        # Articulators pass from one class's target to the next over ~0.1 s: compare the
+        # frames that are at least 60 ms from a boundary.
+        inner = np.asarray(episode.request.boundaries[1:-1])
+        distance = np.min(np.abs(times[:, None] - inner[None, :]), axis=1, initial=np.inf)
         for c in np.unique(classes):
-            mask = classes == c
+            mask = (classes == c) & (distance >= 0.06)
             frames.setdefault(int(c), []).append((theta[mask], lips[mask]))
     checked = 0
     for c, parts in frames.items():
         theta = np.vstack([p[0] for p in parts])
         lips = np.vstack([p[1] for p in parts])
-        if len(lips) < 200:
+        if len(lips) < 100:
             continue
         omega = np.column_stack([theta, np.ones(len(theta))])
         fitted = np.linalg.lstsq(omega, lips, rcond=None)[0]
@@ -108,7 +112,7 @@ def test_motion_follows_the_hidden_model(default_corpus: Path) -> None:
         spread = np.sqrt(np.mean((true_mean - true_mean.mean(0)) ** 2)) + 1.0
         assert error < max(0.25 * spread, 15.0), PHONEMES[c]
         checked += 1
-    assert checked >= 6
+    assert checked >= 4
 
 
 def test_head_tilts_back_more_in_strong_laughs(default_corpus: Path) -> None:

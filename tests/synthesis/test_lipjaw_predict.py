@@ -11,6 +11,7 @@ from synthesis import LaughRequest, Phoneme, Prosody, SynthesisError
 from synthesis.corpus import open_corpus, simulate_corpus
 from synthesis.faps import LIP_JAW_CHANNELS
 from synthesis.lipjaw import LipJawModel
+from synthesis.lipjaw.smoothing import ARTICULATOR_SECONDS, critically_damped
 from synthesis.voice import natural_prosody
 
 FRAME_RATES = (10.0, 25.0, 60.0, 120.0)
@@ -33,7 +34,7 @@ def request_() -> LaughRequest:
     return LaughRequest(tuple(Phoneme(p, d) for p, d in zip(labels, durations, strict=True)))
 
 
-@pytest.mark.parametrize("smoother", ["boundary", "mlpg"])
+@pytest.mark.parametrize("smoother", ["articulatory", "boundary", "mlpg"])
 @pytest.mark.parametrize("fps", FRAME_RATES)
 def test_every_frame_rate_gives_finite_frames(
     model: LipJawModel, request_: LaughRequest, fps: float, smoother: str
@@ -76,16 +77,18 @@ def test_boundary_cross_fade_removes_jumps(model: LipJawModel, request_: LaughRe
     hard = LipJawModel(boundary_seconds=0.0)
     for name in ("W_", "mu_"):
         setattr(hard, name, getattr(model, name))
-    smooth_jump = np.abs(np.diff(model.predict(flat, fps=120.0).values, axis=0)).max()
-    hard_jump = np.abs(np.diff(hard.predict(flat, fps=120.0).values, axis=0)).max()
-    assert smooth_jump < 0.5 * hard_jump
+    hard_values = hard.predict(flat, fps=120.0, smoother="boundary").values
+    hard_jump = np.abs(np.diff(hard_values, axis=0)).max()
+    for smoother in ("boundary", "articulatory"):
+        values = model.predict(flat, fps=120.0, smoother=smoother).values  # type: ignore[arg-type]
+        assert np.abs(np.diff(values, axis=0)).max() < 0.5 * hard_jump, smoother
 
 
 def test_mlpg_is_smooth_and_close_to_the_static_means(
     model: LipJawModel, request_: LaughRequest
 ) -> None:
     for fps in FRAME_RATES:
-        static = model.predict(request_, fps=fps).values
+        static = model.predict(request_, fps=fps, smoother="boundary").values
         trajectory = model.predict(request_, fps=fps, smoother="mlpg").values
         roughness = np.abs(np.diff(trajectory, 2, axis=0)).mean()
         assert roughness < np.abs(np.diff(static, 2, axis=0)).mean()
@@ -95,7 +98,7 @@ def test_mlpg_is_smooth_and_close_to_the_static_means(
 
 def test_round_trip_through_arrays(model: LipJawModel, request_: LaughRequest) -> None:
     restored = LipJawModel.from_arrays(model.to_arrays())
-    for smoother in ("boundary", "mlpg"):
+    for smoother in ("articulatory", "boundary", "mlpg"):
         np.testing.assert_array_equal(
             restored.predict(request_, fps=30.0, smoother=smoother).values,  # type: ignore[arg-type]
             model.predict(request_, fps=30.0, smoother=smoother).values,  # type: ignore[arg-type]
@@ -123,3 +126,34 @@ def test_bad_calls_raise(model: LipJawModel, request_: LaughRequest) -> None:
         model.predict(request_, fps=0.0)
     with pytest.raises(SynthesisError, match="smoother"):
         model.predict(request_, fps=25.0, smoother="spline")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("fps", [25.0, 100.0, 200.0])
+def test_critically_damped_articulators_follow_a_step_without_overshoot(fps: float) -> None:
+    step = np.zeros((round(fps), 2))
+    half = step.shape[0] // 2
+    step[half:] = (100.0, -40.0)
+    followed = critically_damped(step, fps, ARTICULATOR_SECONDS)
+    assert np.all(np.diff(followed[:, 0]) >= -1e-9)  # monotone: never overshoots or rebounds
+    assert followed[:, 0].max() <= 100.0 + 1e-9
+    assert followed[:, 0].min() >= -1e-9
+    np.testing.assert_allclose(followed[0], (0.0, 0.0), atol=1e-6)  # at rest at both ends
+    np.testing.assert_allclose(followed[-1], (100.0, -40.0), atol=1e-6)
+    np.testing.assert_allclose(followed[:, 1], -0.4 * followed[:, 0], atol=1e-9)  # linear
+    # Zero phase: symmetric about the step's instant, between frames half - 1 and half.
+    mirrored = 100.0 - followed[half:][:10, 0]
+    np.testing.assert_allclose(followed[half - 1 :: -1][:10, 0], mirrored, atol=1e-6)
+    # At 100 fps and above the step spreads over several frames instead of jumping.
+    if fps >= 100.0:
+        assert np.abs(np.diff(followed[:, 0])).max() < 40.0
+
+
+def test_the_articulatory_smoother_is_continuous_where_classes_switch(
+    model: LipJawModel, request_: LaughRequest
+) -> None:
+    fps = 200.0
+    switching = LipJawModel.from_arrays({**model.to_arrays(), "boundary_seconds": np.array(0.0)})
+    unsmoothed = switching.predict(request_, fps=fps, smoother="boundary").values
+    jumps = np.abs(np.diff(unsmoothed, axis=0)).max()
+    smooth = model.predict(request_, fps=fps, smoother="articulatory").values
+    assert np.abs(np.diff(smooth, axis=0)).max() < 0.5 * jumps

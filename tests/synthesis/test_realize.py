@@ -90,7 +90,7 @@ def test_viterbi_cost_is_at_most_greedy(model: LaughModel, laugh: LaughRequest) 
 def test_mlpg_smoother_gives_a_smooth_close_trajectory(
     model: LaughModel, laugh: LaughRequest
 ) -> None:
-    plain = realize(laugh, model, fps=100.0, idle=False).column("open_jaw")
+    plain = realize(laugh, model, fps=100.0, idle=False, smoother="boundary").column("open_jaw")
     smooth = realize(laugh, model, fps=100.0, idle=False, smoother="mlpg").column("open_jaw")
     assert np.abs(np.diff(smooth, 2)).mean() < np.abs(np.diff(plain, 2)).mean()
     assert np.sqrt(np.mean((smooth - plain) ** 2)) < 0.25 * plain.std()
