@@ -46,8 +46,8 @@ def _relief(ring: np.ndarray, around: np.ndarray) -> np.ndarray:
 def build_ear(side: str, style: Style) -> Part:
     """One ear (``"l"`` on +x, ``"r"`` on -x), skinned to the skull."""
     sign = 1.0 if side == "l" else -1.0
-    ring = np.linspace(0.0, 1.0, 12)[:, None]
-    around = np.linspace(0.0, 2 * np.pi, 29)[:-1][None, :]
+    ring = np.linspace(0.0, 1.0, 10)[:, None]
+    around = np.linspace(0.0, 2 * np.pi, 25)[:-1][None, :]
     width, height = EAR_HALF_SIZE
     # wider at the top, a narrower lobe below; the top leans back
     narrow = 1.0 - 0.3 * smoothstep(0.2, 1.0, -np.cos(around))

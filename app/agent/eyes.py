@@ -183,7 +183,7 @@ def build_brow(side: str, style: Style) -> Part:
         + across[:, None] * height[None, :]
         - 0.0008 * across[:, None] * (1 - along)
     )
-    zz = landmarks.skin_z(xx, yy) + 0.0007 + 0.0006 * (1 - across[:, None] ** 2)
+    zz = landmarks.skin_z(xx, yy) + 0.0007 + 0.00025 * (1 - across[:, None] ** 2)
     grid = np.stack([xx, yy, zz], -1)
     from app.agent.mesh import grid_triangles
 
@@ -199,6 +199,8 @@ def build_brow(side: str, style: Style) -> Part:
     # hairs: darker strokes along the brow, and a softer, skin-tinted edge
     strokes = 0.12 * np.sin(along[None, :] * 97.0 + across[:, None] * 2.3) ** 2
     fade = 1.0 - 0.4 * (np.abs(across[:, None]) ** 2) - strokes
+    # the brow's head starts softly, as sparse hairs do, rather than with a cut end
+    fade = fade * (0.45 + 0.55 * smoothstep(0.0, 0.14, along))[None, :]
     colors = np.asarray(style.brows) * fade.reshape(-1, 1) + (1 - fade.reshape(-1, 1)) * np.asarray(
         style.skin
     )

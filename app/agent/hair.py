@@ -81,35 +81,47 @@ def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
 
 def build_hair(style: Style) -> list[tuple[str, Part]]:
     """The bob as named parts, skinned to the skull: its underlayer and its top layer."""
-    return [("hair", _bob_shell(style)), ("hair_layer", _bob_layer(style))]
+    # the top layer first: drawn before the underlayer, it hides it from the depth test
+    return [("hair_layer", _bob_layer(style)), ("hair", _bob_shell(style))]
+
+
+UNDERLAYER_TOP = 1.662
+"""Height (m) of the underlayer's upper edge: above it the top layer covers the skull alone."""
 
 
 def _bob_shell(style: Style) -> Part:
-    """The bob's underlayer, from the crown to its ends at the jaw."""
-    top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
-    crown_rows = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
-    rows = np.concatenate([crown_rows, np.linspace(1.74, BOTTOM_Y, 26)])
-    u = np.linspace(0.0, 1.0, 57)
+    """The bob's underlayer, from under the top layer to its ends at the jaw."""
+    rows = np.linspace(UNDERLAYER_TOP, BOTTOM_Y, 13)
+    u = np.linspace(0.0, 1.0, 49)
     grid = _ring(rows[:, None], u[None, :])
     shade = 1 - 0.22 * smoothstep(1.65, BOTTOM_Y, rows)[:, None] * np.ones_like(u)
     occlusion = 0.6 + 0.4 * smoothstep(BOTTOM_Y, 1.64, rows)[:, None] * np.ones_like(u)
-    return hair_part(style, grid, shade * _strands(u, seed=7), occlusion)
+    # the top layer's locks shade the hair just below their tips, so the layers read apart
+    below = rows[:, None] - _lock_ends(u)[None, :]
+    shadow = np.exp(-(((below + 0.005) / 0.006) ** 2)) * (below < 0.004)
+    shade, occlusion = shade * (1 - 0.4 * shadow), occlusion * (1 - 0.3 * shadow)
+    return hair_part(style, grid, shade * _strands(u, seed=7), occlusion, crown=False)
 
 
-LAYER_LIFT = 0.0028
+LAYER_LIFT = 0.0034
 """How far the bob's top layer lies outside its underlayer (m)."""
+
+
+def _lock_ends(u: np.ndarray) -> np.ndarray:
+    """Height (m) where the top layer ends at ``u`` around the head: in locks, each ending in
+    a rounded point, their lengths varying around the head."""
+    lock = np.abs(np.sin(u * np.pi * 13.0)) ** 0.6
+    return 1.618 + 0.016 * (1 - lock) + 0.006 * np.sin(u * 37.0)
 
 
 def _bob_layer(style: Style) -> Part:
     """The top layer: from the crown over the underlayer, ending in locks above its ends, so
     the bob reads as cut in layers rather than as one helmet."""
-    u = np.linspace(0.0, 1.0, 97)
-    # locks: each ends in a rounded point, their lengths varying around the head
-    lock = np.abs(np.sin(u * np.pi * 13.0)) ** 0.6
-    ends = 1.618 + 0.016 * (1 - lock) + 0.006 * np.sin(u * 37.0)
+    u = np.linspace(0.0, 1.0, 61)
+    ends = _lock_ends(u)
     top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
     crown = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
-    t = np.linspace(0.0, 1.0, 18)[:, None]
+    t = np.linspace(0.0, 1.0, 16)[:, None]
     rows = np.concatenate([crown[:, None] * np.ones_like(u), 1.74 + t * (ends - 1.74)])
     grid = _ring(rows, u[None, :])
     centre = np.stack(
@@ -119,7 +131,7 @@ def _bob_layer(style: Style) -> Part:
     outward /= np.maximum(np.linalg.norm(outward, axis=-1, keepdims=True), 1e-9)
     # the lock's tip lies on the underlayer, so no edge floats in the air
     along = np.concatenate([np.zeros((len(crown), 1)), t]) * np.ones_like(u)
-    grid = grid + (LAYER_LIFT * (1 - smoothstep(0.75, 1.0, along)))[..., None] * outward
+    grid = grid + (LAYER_LIFT * (1 - smoothstep(0.85, 1.0, along)))[..., None] * outward
     shade = 1.06 - 0.1 * along
     occlusion = 1.0 - 0.25 * smoothstep(0.8, 1.0, along)
     return hair_part(style, grid, shade * _strands(u, seed=11), occlusion)
@@ -131,12 +143,20 @@ def _strands(u: np.ndarray, *, seed: int) -> np.ndarray:
     return (1.0 + 0.1 * np.sin(u * 151.0) + 0.05 * rng.standard_normal(len(u)))[None, :]
 
 
-def hair_part(style: Style, grid: np.ndarray, shade: np.ndarray, occlusion: np.ndarray) -> Part:
-    """A hair shell from its grid [shape=(R, C, 3)] (first row at the crown, columns around the
-    head), brightness and occlusion [shape=(R, C)]; the crown closes in one point with its
-    normal straight up, and where the first and last columns meet they share their normals."""
+def hair_part(
+    style: Style,
+    grid: np.ndarray,
+    shade: np.ndarray,
+    occlusion: np.ndarray,
+    *,
+    crown: bool = True,
+) -> Part:
+    """A hair shell from its grid [shape=(R, C, 3)] (rows down the head, columns around it),
+    brightness and occlusion [shape=(R, C)]. With ``crown`` the first row closes in one point
+    with its normal straight up; where the first and last columns meet they share normals."""
     grid = grid.copy()
-    grid[0] = grid[1].mean(axis=0)
+    if crown:
+        grid[0] = grid[1].mean(axis=0)
     n_rows, n_cols = grid.shape[:2]
     positions = grid.reshape(-1, 3)
     triangles = grid_triangles(n_rows, n_cols)
@@ -160,6 +180,7 @@ def hair_part(style: Style, grid: np.ndarray, shade: np.ndarray, occlusion: np.n
     shared = normals[meeting, 0] + normals[meeting, -1]
     shared /= np.maximum(np.linalg.norm(shared, axis=-1, keepdims=True), 1e-9)
     normals[meeting, 0] = normals[meeting, -1] = shared
-    normals[0] = (0.0, 1.0, 0.0)
+    if crown:
+        normals[0] = (0.0, 1.0, 0.0)
     part.normals = normals.reshape(-1, 3)
     return part

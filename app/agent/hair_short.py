@@ -44,8 +44,8 @@ def under_short_hair(positions: np.ndarray, *, margin: float = 0.008) -> np.ndar
 
 def build_short_hair(style: Style) -> Part:
     """The short cut's shell, skinned to the skull."""
-    theta = np.linspace(-np.pi, np.pi, 97)[None, :]
-    t = np.linspace(0.0, 1.0, 30)[:, None] ** 1.35
+    theta = np.linspace(-np.pi, np.pi, 73)[None, :]
+    t = np.linspace(0.0, 1.0, 23)[:, None] ** 1.35
     top = landmarks.HEAD_TOP_Y
     y = top + t * (hairline(theta) - top)
     surface = landmarks.skin_point(theta + 0 * y, y)

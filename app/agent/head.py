@@ -260,6 +260,16 @@ def _skin_part(
     # darker there in every light, so the nose reads from the front under soft lighting
     alar = np.exp(-(((np.abs(x) - 0.0165) / 0.0022) ** 2) - ((y - 1.6215) / 0.0055) ** 2)
     shade = 1.0 - 0.45 * nostrils * smoothstep(0.08, 0.095, z) - 0.12 * alar
+    # the eyes sit in sockets: the fold above the upper lid and the inner corners beside the
+    # nose's bridge lie in shadow, so the eye region has depth from the front
+    fold = np.exp(-(((np.abs(x) - 0.033) / 0.013) ** 2) - ((y - 1.6735) / 0.0045) ** 2)
+    inner_corner = np.exp(-(((np.abs(x) - 0.0175) / 0.0045) ** 2) - ((y - 1.663) / 0.006) ** 2)
+    shade -= 0.1 * fold + 0.1 * inner_corner
+    # and the nose stands out of the face: its sides darker than its ridge
+    nose_sides = np.exp(-(((np.abs(x) - 0.0105) / 0.0032) ** 2) - ((y - 1.646) / 0.013) ** 2)
+    ridge = np.exp(-((x / 0.0035) ** 2) - ((y - 1.645) / 0.014) ** 2)
+    shade += 0.03 * ridge - 0.08 * nose_sides
+    occlusion *= 1.0 - 0.25 * fold - 0.2 * inner_corner
     colors = colors * shade[:, None]
     depth_in = np.where(
         inner != 0, np.abs(z - landmarks.skin_z(x, np.full_like(x, landmarks.MOUTH_Y))), 0.0

@@ -97,7 +97,6 @@ STYLES: Final[dict[AgentStyleName, Style]] = {
 """The shipped agents by name (:data:`~experiment.agent_style.AGENT_STYLES`)."""
 
 
-
 def style_named(name: AgentStyleName) -> Style:
     """The shipped style called ``name`` (one of :data:`~experiment.agent_style.AGENT_STYLES`)."""
     return STYLES[name]

@@ -66,9 +66,8 @@ out vec3 v_world;
 out vec3 v_skin;
 out vec3 v_lip;
 centroid out vec3 v_aux;
-// millimetres from the outer corner of the eye on this side (+x away from the eye), and how
-// much that side's cheek is raised (see crow_feet)
-out vec3 v_crow;
+// the crow's feet (see crow_feet): the phase of their creases and how deep they are here
+out vec2 v_crow;
 uniform vec3 lip_color;
 uniform vec2 lip_specular;
 // the left and right cheeks' raise (0..1), and the left eye's outer corner at rest (m)
@@ -89,6 +88,24 @@ vec3 diffuse(vec3 n, vec3 v) {
     float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * max(dot(n, rim_direction) + 0.3, 0.0);
     return light + in_shading.w * rim_color * rim;
 }
+
+#if defined SKIN_PASS
+// Crow's feet: fine creases fanning out from the eye's outer corner, deepening as that side's
+// cheek rises (AU6). Where they lie and how deep is smooth enough to interpolate from the
+// vertices; the creases themselves are drawn per pixel from the interpolated phase, so they
+// stay crisp where the mesh is coarser than they are.
+vec2 crow_feet(vec3 position) {
+    float side = position.x >= 0.0 ? 1.0 : -1.0;
+    // millimetres from this side's outer eye corner, +x away from the eye
+    vec2 p = (vec2(position.x * side, position.y) - canthus) * 1000.0;
+    float r = length(p);
+    float angle = atan(p.y, max(p.x, 0.001));
+    float fan = smoothstep(2.0, 4.5, r) * (1.0 - smoothstep(7.0, 13.0, r))
+        * smoothstep(0.0, 2.5, p.x) * (1.0 - smoothstep(0.55, 0.95, abs(angle + 0.15)));
+    float raised = (side > 0.0 ? crinkle.x : crinkle.y) * step(0.02, position.z);
+    return vec2(angle * 13.0 - r * 0.12, fan * raised);
+}
+#endif
 
 vec3 shine(vec3 n, vec3 v, float shininess) {
     return (key_color * specular(n, key_direction, v, shininess)
@@ -118,11 +135,7 @@ void main() {
     v_skin = encode(in_color * light + in_shading.z * shine(n, v, in_shading.y));
     v_lip = encode(lip_color * light + lip_specular.y * shine(n, v, lip_specular.x));
     v_aux = in_aux;
-    float side = in_position.x >= 0.0 ? 1.0 : -1.0;
-    v_crow = vec3(
-        (vec2(in_position.x * side, in_position.y) - canthus) * 1000.0,
-        (side > 0.0 ? crinkle.x : crinkle.y) * step(0.02, in_position.z)
-    );
+    v_crow = crow_feet(in_position);
 #else
     v_color = encode(in_color * diffuse(n, v) + in_shading.z * shine(n, v, in_shading.y));
     // the fragment picks the side by the triangle's facing, so silhouettes never flip; the
@@ -144,7 +157,7 @@ in vec3 v_world;
 in vec3 v_skin;
 in vec3 v_lip;
 centroid in vec3 v_aux;
-in vec3 v_crow;
+in vec2 v_crow;
 #else
 in vec3 v_color;
 in vec3 v_back;
@@ -187,24 +200,14 @@ void main() {
 }
 
 #elif defined SKIN_PASS
-// Crow's feet: fine creases fanning out from the eye's outer corner, deepening as the cheek
-// rises (AU6). Per pixel, so they stay crisp where the mesh is coarser than the creases.
-float crow_feet(vec3 crow) {
-    float r = length(crow.xy);
-    float angle = atan(crow.y, max(crow.x, 0.001));
-    float fan = smoothstep(2.0, 4.5, r) * (1.0 - smoothstep(7.0, 13.0, r))
-        * smoothstep(0.0, 2.5, crow.x) * (1.0 - smoothstep(0.55, 0.95, abs(angle + 0.15)));
-    float creases = pow(0.5 + 0.5 * cos(angle * 13.0 - r * 0.12), 2.5);
-    return crow.z * fan * creases;
-}
-
 void main() {
     // v_aux: height above the mouth line at rest, and the upper and lower lip's border there
     // (interpolated per vertex: the borders vary slowly along the mouth), so the vermilion's
     // edge is crisp at any tessellation.
     float border = v_aux.x >= 0.0 ? v_aux.y : v_aux.z;
     float lip = smoothstep(-0.00055, 0.00055, border - abs(v_aux.x));
-    fragment = vec4(mix(v_skin, v_lip, lip) * (1.0 - 0.2 * crow_feet(v_crow)), 1.0);
+    float crease = 0.5 + 0.5 * cos(v_crow.x);
+    fragment = vec4(mix(v_skin, v_lip, lip) * (1.0 - 0.2 * v_crow.y * crease * crease * crease), 1.0);
 }
 
 #else

@@ -1,6 +1,7 @@
 """The laugh a participant sees, measured on the three shipped laughs at the desktop's framing:
 every call reads as laughter (corners up, eyes narrowed), the lips stay parted through a
-bout, the skin beside the corners never folds, and the body's laugh is big enough to see."""
+bout, the skin beside the corners never folds, and the body's laugh is big enough to see; for
+the female and the male agent alike."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import moderngl
 import numpy as np
 import pytest
 
-from app.agent.model import AgentModel
+from app.agent.model import AgentModel, build_agent
 from app.agent.pose import neutral_pose
 from app.render.camera import preset
 from app.render.laugh_figures import LAUGHS, MeasuredLaugh, measured_laugh
@@ -26,6 +27,14 @@ from app.render.measure import (
     project,
 )
 from app.render.offscreen import OffscreenRenderer
+from experiment.agent_style import AGENT_STYLES
+
+
+@pytest.fixture(scope="module", params=AGENT_STYLES)
+def model(request: pytest.FixtureRequest) -> AgentModel:
+    """Every goal holds for both agents: they share the rig, not the proportions."""
+    return build_agent(request.param)
+
 
 SUSTAINED_S = 0.4
 """Calls closer than this follow each other in one bout: the lips must not shut between them."""
