@@ -34,7 +34,7 @@ from synthesis.voice.articulation import (
 )
 from synthesis.voice.contour import request_prosody
 from synthesis.voice.source import burst, glottal_source
-from synthesis.voice.tract import JAW_SWING, jaw_opening, smooth, vocal_tract
+from synthesis.voice.tract import jaw_opening, jaw_swing, smooth, vocal_tract
 from synthesis.voice.voices import (
     DEFAULT_VOICE,
     ROOM_DECAY_SECONDS,
@@ -133,7 +133,8 @@ def synthesize_laugh(
     rng = np.random.default_rng([int(seed), 1])
     voiced, noise, activity = _excitation(plan, prosody, request.intensity, sample_rate, rng)
     # A louder laugh drops the jaw further: F1 from -15 % to +15 % (quantised, so filters cache).
-    opening = 0.85 + 0.3 * round(request.intensity * 20) / 20
+    level = round(request.intensity * 20) / 20
+    opening = 0.85 + 0.3 * level
     target = _frames_to_samples(prosody.energy, prosody.rate, n, sample_rate)
     calls = np.array([a.voiced for a in plan.articulations])
     voice_samples = vocal_tract(
@@ -142,7 +143,7 @@ def synthesize_laugh(
         jaw_opening(target, plan.segment, plan.starts, calls),
         filters=plan.filters,
         segment=plan.segment,
-        tracts=_tracts(profile.formant_scale, opening),
+        tracts=_tracts(profile.formant_scale, opening, jaw_swing(level)),
         sample_rate=sample_rate,
     )
     samples = _follow_energy(voice_samples, activity, target, sample_rate)
@@ -158,15 +159,16 @@ def synthesize_laugh(
 
 
 def _tracts(
-    formant_scale: float, opening: float
+    formant_scale: float, opening: float, swing: float
 ) -> dict[str, tuple[Articulation, Articulation, Articulation]]:
-    """Each class's tract with the jaw closed, at the laugh's opening, and wide open."""
+    """Each class's tract with the jaw closed, at the laugh's opening, and wide open (the
+    opening ``1 -/+ swing`` times the laugh's); closed-mouth classes keep one tract."""
     tracts = {}
     for name, articulation in ARTICULATIONS.items():
-        swing = JAW_SWING if articulation.jaw else 0.0
+        factors = (1.0 - swing, 1.0, 1.0 + swing) if articulation.jaw else (1.0, 1.0, 1.0)
         closed, mean, opened = (
             shaped(articulation, formant_scale=formant_scale, opening=opening * factor)
-            for factor in (1.0 - swing, 1.0, 1.0 + swing)
+            for factor in factors
         )
         tracts[name] = (closed, mean, opened)
     return tracts

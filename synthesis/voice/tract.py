@@ -32,9 +32,15 @@ BREATHY_DAMPING: Final = 1.5
 """Bandwidth factor of the tract for voiced calls: the glottal losses of a breathy voice widen
 the formants (Hanson 1997), and narrow modal resonances ring like a sung or spoken vowel
 (a pitch tracker then locks onto F1 at the end of a call)."""
-JAW_SWING: Final = 0.3
-"""Relative change of the mouth opening over a call: F1 is ``1 - JAW_SWING`` times its value
-for the laugh's opening at the call's edges and ``1 + JAW_SWING`` times at its energy peak."""
+JAW_SWING: Final = 0.35
+"""Relative change of the mouth opening over a call at intensity 1: F1 is ``1 - swing`` times
+its value for the laugh's opening at the call's edges and ``1 + swing`` times at its energy
+peak. A titter hardly opens the mouth: at intensity 0 the swing is half this."""
+
+
+def jaw_swing(intensity: float) -> float:
+    """The relative swing of the mouth opening over a call at ``intensity`` (0..1)."""
+    return JAW_SWING * (0.5 + 0.5 * intensity)
 
 
 def jaw_opening(
