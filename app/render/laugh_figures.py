@@ -3,7 +3,8 @@ the laugh's apex beside the neutral face at the desktop's framing.
 
 ``python -m app.render.laugh_figures docs/images`` writes ``laugh-curves.png`` (the measures of
 :mod:`app.render.measure` over the three shipped laughs), ``laugh-sheet.png`` (``demo-laugh``
-at 10 frames per second, cropped to the face) and ``laugh-apex-neutral.png``.
+at 10 frames per second, cropped to the face), ``laugh-apex-neutral.png`` and, for the male
+agent, ``laugh-apex-neutral-male.png``.
 """
 
 from __future__ import annotations
@@ -190,7 +191,14 @@ def render_laugh_figures(folder: Path) -> list[Path]:
     Image.fromarray(face_sheet(renderer, laughs[2].track, camera)).save(sheet)
     Image.fromarray(apex_and_neutral(renderer, laughs[1], camera)).save(side)
     renderer.release()
-    return [curves, sheet, side]
+    # the male agent laughs the same laugh with the same rig
+    male = build_agent("male")
+    male_side = folder / "laugh-apex-neutral-male.png"
+    renderer = OffscreenRenderer(male, DESKTOP_SIZE, samples=4)
+    laugh = measured_laugh(male, LAUGHS[1])
+    Image.fromarray(apex_and_neutral(renderer, laugh, camera)).save(male_side)
+    renderer.release()
+    return [curves, sheet, side, male_side]
 
 
 if __name__ == "__main__":

@@ -4,7 +4,10 @@ grey back teeth at the mouth's corners."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from collections.abc import Iterator
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -20,7 +23,10 @@ from app.render.measure import face_landmarks, posed_landmarks, project
 from app.render.offscreen import OffscreenRenderer
 from app.render.renderer import outer_eye_corner
 from experiment.agent_style import AGENT_STYLES
+from synthesis.resources import ASSETS
 
+LAUGHLAB = Path(sys.executable).parent / "laughlab"
+LAUGH = ASSETS / "laughs" / "reaction-short.json"
 SIZE = (640, 360)
 CLOSE = Camera(eye=(0.0, 1.645, 0.5), target=(0.0, 1.64, 0.0))
 """A close-up of the face, so the eyes' corners and the mouth cover many pixels."""
@@ -134,3 +140,27 @@ def test_no_grey_teeth_at_the_corners_of_a_laugh(
         level = box.mean(axis=-1)
         grey += int(np.count_nonzero((spread < 22) & (level > 60) & (level < 190)))
     assert grey <= 4
+
+
+@pytest.mark.slow
+def test_render_draws_the_agent_asked_for(tmp_path: Path) -> None:
+    from PIL import Image
+
+    sheets = {}
+    for name in AGENT_STYLES:
+        out = tmp_path / f"{name}.png"
+        result = subprocess.run(
+            [LAUGHLAB, "render", LAUGH, "--out", out, "--size", "320x180", "--agent", name],
+            capture_output=True, text=True, timeout=300, check=False,
+        )  # fmt: skip
+        assert result.returncode == 0, result.stderr
+        sheets[name] = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    assert sheets["female"].shape == sheets["male"].shape
+    assert np.abs(sheets["female"] - sheets["male"]).sum(axis=-1).mean() > 2.0
+    bad = subprocess.run(
+        [LAUGHLAB, "render", LAUGH, "--out", tmp_path / "x.png", "--agent", "robot"],
+        capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    assert bad.returncode == 2
+    assert "--agent" in bad.stderr
+    assert "robot" in bad.stderr
