@@ -134,10 +134,27 @@ def best_predecessors(
         return np.full(n_current, i), cost[i] + extra
     best = np.empty(n_current, dtype=np.int64)
     value = np.empty(n_current)
-    walk = _compiled_step()
-    arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
-    walk(arrays, np.asarray(cost, np.float64), float(weight), extra, best, value)
+    fill_predecessors(table, cost, weight, extra, best, value, rows=(0, n_current))
     return best, value
+
+
+def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of the loop's)
+    table: JoinTable,
+    cost: np.ndarray,
+    weight: float,
+    target: np.ndarray,
+    best: np.ndarray,
+    value: np.ndarray,
+    *,
+    rows: tuple[int, int],
+) -> None:
+    """Rows ``rows[0]:rows[1]`` of :func:`best_predecessors` (``weight > 0``), written into
+    ``best`` and ``value`` [shape=(N_current,)]: a live stream spreads one step over frames."""
+    arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
+    start, stop = rows
+    _compiled_step()(
+        arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, stop
+    )
 
 
 def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
@@ -147,14 +164,17 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
     target: np.ndarray,
     best: np.ndarray,
     value: np.ndarray,
+    start: int,
+    stop: int,
 ) -> None:
-    """The walk of :func:`best_predecessors` (``weight > 0``), filling ``best`` and ``value``.
+    """The walk of :func:`best_predecessors` (``weight > 0``) for current candidates
+    ``start..stop − 1``, filling ``best`` and ``value``.
 
     ``table`` is ``(head_order, head_costs, tail_order, tail_costs)`` of a :class:`JoinTable`.
     """
     head_order, head_costs, tail_order, tail_costs = table
     floor = cost.min()
-    for j in range(head_order.shape[0]):
+    for j in range(start, stop):
         top = np.inf
         arg = -1
         ended = False

@@ -12,14 +12,22 @@ decision needs only the previous one, as in the paper's real-time system.
 
 from __future__ import annotations
 
+from typing import Final
+
 import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma
-from synthesis.headbrow.joins import best_predecessors
+from synthesis.headbrow.joins import best_predecessors, fill_predecessors
 from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, weighted_duration_costs
 from synthesis.model import LaughRequest
+
+ADVANCE_ROWS: Final[int] = 256
+"""Candidates of a forward step that one :meth:`OnlineSelection.advance` computes: a live
+stream's frame does a bounded share of the largest steps (719 × 719 pairs on the default
+library), and the forward pass still runs ahead of the laugh (about 420 candidates a phoneme,
+3.5 frames a phoneme at 25 fps)."""
 
 
 class OnlineSelection:
@@ -55,6 +63,8 @@ class OnlineSelection:
         """Row s: the candidate of undecided phoneme ``n_decided + s`` that each candidate of
         the newest forward step descends from."""
         self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
+        self._partial: tuple[np.ndarray, np.ndarray, int] | None = None
+        """The step being computed over several :meth:`advance` calls: best, value, rows done."""
         self._cost = self._targets[0]
         self.forward_steps = 0
         """Forward steps of the dynamic programme run so far (the work done)."""
@@ -93,8 +103,8 @@ class OnlineSelection:
     def advance(self) -> None:
         """Do one step of work ahead of need (a live stream calls this once per frame, so the
         forward pass is spread over the laugh instead of run in bursts)."""
-        if self.method == "viterbi" and len(self._back) + 1 < len(self._views):
-            self._forward()
+        unfinished = len(self._back) + 1 < len(self._views)
+        if self.method == "viterbi" and unfinished and self._forward(rows=ADVANCE_ROWS):
             self._commit_merged()
 
     def _decide_more(self) -> None:
@@ -117,12 +127,33 @@ class OnlineSelection:
             local = local + (1.0 - self._gamma) * np.einsum("ij,ij->i", difference, difference)
         return int(np.argmin(local))
 
-    def _forward(self) -> None:
+    def _forward(self, *, rows: int | None = None) -> bool:
+        """Compute the next forward step, or only ``rows`` more of its candidates; True once
+        the step is complete."""
         k = len(self._back) + 1
         table = self._library.joins(self._labels[k - 1], self._labels[k])
-        best, self._cost = best_predecessors(table, self._cost, 1.0 - self._gamma, self._targets[k])
+        weight = 1.0 - self._gamma
+        n = table.shape[0]
+        if self._partial is None:
+            if weight == 0.0 or (rows is not None and rows >= n):
+                best, self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
+                return self._complete(best)
+            self._partial = (np.empty(n, dtype=np.int64), np.empty(n), 0)
+        best, value, done = self._partial
+        stop = n if rows is None else min(n, done + rows)
+        fill_predecessors(
+            table, self._cost, weight, self._targets[k], best, value, rows=(done, stop)
+        )
+        if stop < n:
+            self._partial = (best, value, stop)
+            return False
+        self._partial, self._cost = None, value
+        return self._complete(best)
+
+    def _complete(self, best: np.ndarray) -> bool:
         self._back.append(best)
         self.forward_steps += 1
+        return True
 
     def _commit_merged(self) -> None:
         """Commit the steps where every survivor path of the newest step has merged.

@@ -82,7 +82,7 @@ def test_a_step_equals_the_dense_minimum_over_every_pair(
         else:
             best, value = np.empty(n_current, dtype=np.int64), np.empty(n_current)
             arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
-            step_loop(arrays, cost, weight, target, best, value)
+            step_loop(arrays, cost, weight, target, best, value, 0, n_current)
         want_best, want_value = dense_predecessors(last, first, cost, weight)
         np.testing.assert_allclose(value, want_value + target, rtol=1e-12, atol=1e-12)
         np.testing.assert_array_equal(best, want_best)
@@ -188,4 +188,16 @@ def test_online_choices_equal_the_offline_ones_through_a_single_candidate(
         for k in range(12):
             decided.append(online.index(k))
             online.advance()
+        assert tuple(decided) == select_segments(library, request).indices
+
+
+def test_steps_spread_over_frames_give_the_offline_choices(rng: np.random.Generator) -> None:
+    library = default_model().headbrow  # silence has 719 candidates: > ADVANCE_ROWS
+    for request in grammar_laughs(rng, 6):
+        online = OnlineSelection(library, request)
+        decided = []
+        for k in range(len(request.phonemes)):
+            for _ in range(int(rng.integers(0, 4))):  # a few frames per phoneme, as live
+                online.advance()
+            decided.append(online.index(k))
         assert tuple(decided) == select_segments(library, request).indices
