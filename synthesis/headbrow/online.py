@@ -23,11 +23,12 @@ from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, weighted_duration_costs
 from synthesis.model import LaughRequest
 
-ADVANCE_ROWS: Final[int] = 256
-"""Candidates of a forward step that one :meth:`OnlineSelection.advance` computes: a live
+ADVANCE_ROWS: Final[int] = 512
+"""Candidates of the forward pass that one :meth:`OnlineSelection.advance` computes: a live
 stream's frame does a bounded share of the largest steps (719 × 719 pairs on the default
-library), and the forward pass still runs ahead of the laugh (about 420 candidates a phoneme,
-3.5 frames a phoneme at 25 fps)."""
+library), and the pass still runs well ahead of the laugh (about 420 candidates a phoneme,
+3.5 frames a phoneme at 25 fps); with half as many, steps forced by a late decision pile up
+in single frames."""
 
 
 class OnlineSelection:
@@ -101,11 +102,15 @@ class OnlineSelection:
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
 
     def advance(self) -> None:
-        """Do one step of work ahead of need (a live stream calls this once per frame, so the
-        forward pass is spread over the laugh instead of run in bursts)."""
-        unfinished = len(self._back) + 1 < len(self._views)
-        if self.method == "viterbi" and unfinished and self._forward(rows=ADVANCE_ROWS):
-            self._commit_merged()
+        """Do a bounded share of work ahead of need: :data:`ADVANCE_ROWS` candidates of the
+        forward pass, over one or several steps (a live stream calls this once per frame, so
+        the forward pass is spread over the laugh instead of run in bursts)."""
+        budget = ADVANCE_ROWS
+        while self.method == "viterbi" and len(self._back) + 1 < len(self._views) and budget > 0:
+            done, complete = self._forward(rows=budget)
+            budget -= done
+            if complete:
+                self._commit_merged()
 
     def _decide_more(self) -> None:
         if self.method == "greedy":
@@ -127,9 +132,11 @@ class OnlineSelection:
             local = local + (1.0 - self._gamma) * np.einsum("ij,ij->i", difference, difference)
         return int(np.argmin(local))
 
-    def _forward(self, *, rows: int | None = None) -> bool:
-        """Compute the next forward step, or only ``rows`` more of its candidates; True once
-        the step is complete."""
+    def _forward(self, *, rows: int | None = None) -> tuple[int, bool]:
+        """Compute the next forward step, or only ``rows`` more of its candidates.
+
+        Returns the number of candidates computed and whether the step is complete.
+        """
         k = len(self._back) + 1
         table = self._library.joins(self._labels[k - 1], self._labels[k])
         weight = 1.0 - self._gamma
@@ -137,7 +144,7 @@ class OnlineSelection:
         if self._partial is None:
             if weight == 0.0 or (rows is not None and rows >= n):
                 best, self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
-                return self._complete(best)
+                return n, self._complete(best)
             self._partial = (np.empty(n, dtype=np.int64), np.empty(n), 0)
         best, value, done = self._partial
         stop = n if rows is None else min(n, done + rows)
@@ -146,9 +153,9 @@ class OnlineSelection:
         )
         if stop < n:
             self._partial = (best, value, stop)
-            return False
+            return stop - done, False
         self._partial, self._cost = None, value
-        return self._complete(best)
+        return stop - done, self._complete(best)
 
     def _complete(self, best: np.ndarray) -> bool:
         self._back.append(best)
