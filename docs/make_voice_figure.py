@@ -1,11 +1,12 @@
-"""Regenerate ``docs/images/laugh-voices.png``: both laughter voices at two intensities.
+"""Regenerate ``docs/images/laugh-voices.png`` and ``docs/images/laugh-unvoiced.png``.
 
-The same laugh (inhalation onset, six /h/-a calls, final inhalation, no prosody given) rendered
-by the female and the male voice at intensity 0.3 (a titter) and 0.9 (a hearty laugh), in a
-small room as the agent plays it. Each panel is a narrow-band spectrogram with Praat's pitch
-(white dots) and the waveform above it.
+The first: the same laugh (inhalation onset, six /h/-a calls, final inhalation, no prosody
+given) rendered by the female and the male voice at intensity 0.3 (a titter) and 0.9 (a hearty
+laugh), in a small room as the agent plays it. The second: a snort laugh (nasal bursts, ``ne``)
+and a grunt laugh (closed-mouth pulses, ``grunt``) in both voices. Each panel is a narrow-band
+spectrogram with Praat's pitch (white dots) and the waveform above it.
 
-Usage: ``python docs/make_voice_figure.py [--out PNG] [--wav-dir DIR]``
+Usage: ``python docs/make_voice_figure.py [--out PNG] [--unvoiced-out PNG] [--wav-dir DIR]``
 """
 
 from __future__ import annotations
@@ -21,22 +22,35 @@ import numpy as np
 import parselmouth
 from scipy import signal
 
-from synthesis import LaughRequest
+from synthesis import LaughRequest, Phoneme
 from synthesis.audio import write_wav
 from synthesis.voice import synthesize_laugh
 from synthesis.voice.speed import typical_laugh
 
 SAMPLE_RATE = 44100
 DEFAULT_OUT = Path(__file__).parent / "images" / "laugh-voices.png"
+UNVOICED_OUT = Path(__file__).parent / "images" / "laugh-unvoiced.png"
 VOICES = ("female", "male")
 INTENSITIES = (0.3, 0.9)
+_PAUSE = Phoneme("silence", 0.1)
+SNORT = LaughRequest(
+    (*(Phoneme("ne", 0.14), _PAUSE) * 5, Phoneme("fricative", 0.35)), intensity=0.6
+)
+"""Five nasal bursts and an inhalation."""
+GRUNT = LaughRequest(
+    (*(Phoneme("fricative", 0.05), Phoneme("grunt", 0.12), _PAUSE) * 5, Phoneme("fricative", 0.35)),
+    intensity=0.6,
+)
+"""Five closed-mouth grunts, each on a breath, and an inhalation."""
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
-    parser.add_argument("--wav-dir", type=Path, help="also write the four laughs as WAV files")
+    parser.add_argument("--unvoiced-out", type=Path, default=UNVOICED_OUT)
+    parser.add_argument("--wav-dir", type=Path, help="also write the laughs as WAV files")
     args = parser.parse_args()
+    _unvoiced_figure(args.unvoiced_out, args.wav_dir)
     phonemes = typical_laugh().phonemes
     figure, axes = plt.subplots(
         4, 2, figsize=(13, 8), sharex=True, gridspec_kw={"height_ratios": [1, 3, 1, 3]}
@@ -56,6 +70,26 @@ def main() -> None:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
+
+
+def _unvoiced_figure(out: Path, wav_dir: Path | None) -> None:
+    figure, axes = plt.subplots(
+        4, 2, figsize=(13, 8), sharex=True, gridspec_kw={"height_ratios": [1, 3, 1, 3]}
+    )
+    for column, voice in enumerate(VOICES):
+        for row, (name, request) in enumerate((("snort", SNORT), ("grunt", GRUNT))):
+            samples = synthesize_laugh(request, sample_rate=SAMPLE_RATE, voice=voice)
+            _panel(axes[2 * row, column], axes[2 * row + 1, column], samples)
+            axes[2 * row, column].set_title(f"{voice} voice, a {name} laugh")
+            if wav_dir:
+                wav_dir.mkdir(parents=True, exist_ok=True)
+                write_wav(wav_dir / f"{voice}-{name}.wav", samples, SAMPLE_RATE)
+    for axes_row in axes[-1]:
+        axes_row.set_xlabel("time (s)")
+    figure.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=100)
+    print(f"wrote {out}")
 
 
 def _panel(wave_axes: plt.Axes, axes: plt.Axes, samples: np.ndarray) -> None:

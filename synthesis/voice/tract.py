@@ -28,6 +28,8 @@ GLIDE_SECONDS: Final = 0.02
 RUN_GAP_SECONDS: Final = 0.05
 """Silence after which a filter restarts from rest: the narrowest formant (80 Hz wide) has
 decayed by over 100 dB by then."""
+RUN_BLOCK: Final = 64
+"""Block size (samples) on which :func:`filter_runs` finds the runs of sound."""
 BREATHY_DAMPING: Final = 1.5
 """Bandwidth factor of the tract for voiced calls: the glottal losses of a breathy voice widen
 the formants (Hanson 1997), and narrow modal resonances ring like a sung or spoken vowel
@@ -131,16 +133,24 @@ def filter_runs(output: np.ndarray, source: np.ndarray, sos: np.ndarray, *, gap:
     Filtering long stretches of zeros lets the filter state decay into subnormal numbers,
     which slows IIR filtering tenfold. Runs are split at silent gaps of ``gap`` samples
     (:data:`RUN_GAP_SECONDS`), after which the ringing is below -100 dB: each run starts
-    from rest.
+    from rest. Runs are found on blocks of :data:`RUN_BLOCK` samples (a run may start up to a
+    block early on zeros, which changes nothing), a fraction of the cost of indexing every
+    sample.
     """
-    nonzero = np.flatnonzero(source)
-    if nonzero.size == 0:
+    n = source.size
+    if n == 0:
         return
-    breaks = np.flatnonzero(np.diff(nonzero) > gap)
-    starts = nonzero[np.concatenate([[0], breaks + 1])]
-    stops = nonzero[np.concatenate([breaks, [nonzero.size - 1]])] + 1
+    blocks = -(-n // RUN_BLOCK)
+    padded = np.zeros(blocks * RUN_BLOCK, dtype=bool)
+    padded[:n] = source != 0
+    sounding = np.flatnonzero(padded.reshape(blocks, RUN_BLOCK).any(axis=1))
+    if sounding.size == 0:
+        return
+    breaks = np.flatnonzero(np.diff(sounding) > max(1, gap // RUN_BLOCK))
+    starts = sounding[np.concatenate([[0], breaks + 1])] * RUN_BLOCK
+    stops = (sounding[np.concatenate([breaks, [sounding.size - 1]])] + 1) * RUN_BLOCK
     for start, stop in zip(starts, stops, strict=True):
-        end = min(output.size, int(stop) + gap)
+        end = min(n, int(stop) + gap)
         output[start:end] += signal.sosfilt(sos, source[start:end])
 
 
