@@ -22,6 +22,7 @@ from scipy import stats
 from analysis.anova import orthonormal_contrasts
 from analysis.design import CONDITIONS, PAIRS, POSTHOC_METHODS, PosthocMethod
 from analysis.errors import AnalysisError
+from analysis.studentized import studentized_range_sf
 
 _PAIR_INDEX = np.array([[CONDITIONS.index(a), CONDITIONS.index(b)] for a, b in PAIRS])
 _K = len(CONDITIONS)
@@ -37,9 +38,10 @@ TUKEY_SCALE = 3.0
 class TukeySurvival:
     """P(Q > q) of the studentized range of ``k`` means with ``df`` error degrees of freedom.
 
-    A Chebyshev interpolant in x = q / (q + 3) of scipy's ``studentized_range.sf`` at
-    :data:`TUKEY_NODES` + 1 nodes; build it with :func:`tukey_survival`. Calling it on t
-    statistics gives :func:`analysis.posthoc.tukey_p`: P(Q > |t|·√2), 1 for t = 0, 0 for |t| = ∞.
+    A Chebyshev interpolant in x = q / (q + 3) of
+    :func:`analysis.studentized.studentized_range_sf` at :data:`TUKEY_NODES` + 1 nodes; build it
+    with :func:`tukey_survival`. Calling it on t statistics gives
+    :func:`analysis.posthoc.tukey_p`: P(Q > |t|·√2), 1 for t = 0, 0 for |t| = ∞.
     """
 
     k: int
@@ -58,9 +60,10 @@ class TukeySurvival:
 
 @lru_cache(maxsize=64)
 def tukey_survival(df: float, k: int = _K) -> TukeySurvival:
-    """The interpolant of scipy's studentized range survival function for ``(k, df)``.
+    """The interpolant of the studentized range survival function for ``(k, df)``.
 
-    Costs about half a second (scipy's double integral at each node); cached per ``(df, k)``.
+    Costs about ten milliseconds (one vectorised quadrature over the nodes); cached per
+    ``(df, k)``.
     """
     if not df > 0 or k < 2:
         raise AnalysisError(f"studentized range needs df > 0 and k >= 2, got df={df}, k={k}")
@@ -68,7 +71,7 @@ def tukey_survival(df: float, k: int = _K) -> TukeySurvival:
     values = np.empty_like(nodes)
     values[0], values[-1] = 1.0, 0.0
     inner = nodes[1:-1]
-    values[1:-1] = stats.studentized_range.sf(TUKEY_SCALE * inner / (1.0 - inner), k, df)
+    values[1:-1] = studentized_range_sf(TUKEY_SCALE * inner / (1.0 - inner), k, df)
     coefficients = chebyshev.chebfit(2.0 * nodes - 1.0, np.clip(values, 0.0, 1.0), TUKEY_NODES)
     return TukeySurvival(k, float(df), coefficients)
 

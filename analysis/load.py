@@ -212,8 +212,10 @@ class _Where:
 
 
 def _text(column: pd.Series) -> pd.Series:
-    values = column.astype(object).where(column.notna(), "")
-    return values.astype(str).str.strip()
+    """Each value as stripped text ("" for a missing one); each distinct value is converted once."""
+    codes, uniques = pd.factorize(column, use_na_sentinel=True)
+    stripped = np.array([str(value).strip() for value in uniques] + [""], dtype=object)
+    return pd.Series(stripped[codes], index=column.index, dtype=object)
 
 
 def _check_values(clean: pd.DataFrame, where: _Where) -> None:
@@ -230,21 +232,24 @@ def _check_values(clean: pd.DataFrame, where: _Where) -> None:
 
 
 def _ratings(column: pd.Series, where: _Where) -> pd.Series:
-    text = _text(column)
-    blank = (text == "") | (text.str.upper() == "NA")
-    numbers = pd.to_numeric(text.where(~blank, None), errors="coerce").astype(float)
-    values = numbers.to_numpy()
-    not_number = np.flatnonzero(np.isnan(values) & ~blank.to_numpy())
-    if not_number.size:
-        value = text.iloc[not_number[0]]
-        raise AnalysisError(f"{where(not_number)}: rating={value!r} is not a number")
+    if pd.api.types.is_numeric_dtype(column) and not pd.api.types.is_bool_dtype(column):
+        values = column.to_numpy(dtype=float)  # numbers already: NaN is an empty answer
+    else:
+        text = _text(column)
+        blank = (text == "") | (text.str.upper() == "NA")
+        numbers = pd.to_numeric(text.where(~blank, None), errors="coerce").astype(float)
+        values = numbers.to_numpy()
+        not_number = np.flatnonzero(np.isnan(values) & ~blank.to_numpy())
+        if not_number.size:
+            value = text.iloc[not_number[0]]
+            raise AnalysisError(f"{where(not_number)}: rating={value!r} is not a number")
     with np.errstate(invalid="ignore"):
         bad = np.flatnonzero(
             ~np.isnan(values)
             & ((values != np.round(values)) | (values < RATING_MIN) | (values > RATING_MAX))
         )
     if bad.size:
-        value = text.iloc[bad[0]]
+        value = _text(column).iloc[bad[0]]
         raise AnalysisError(
             f"{where(bad)}: rating={value} is not an integer from {RATING_MIN} to {RATING_MAX}"
         )

@@ -13,11 +13,12 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 from scipy import stats
-from statsmodels.stats.multitest import multipletests
 
 from analysis.anova import _check_matrix, rm_anova_wide, wide_ratings
+from analysis.batch import batch_holm
 from analysis.design import CONDITIONS, PAIRS, POSTHOC_METHODS, PosthocMethod
 from analysis.errors import AnalysisError
+from analysis.studentized import studentized_range_sf
 
 POSTHOC_COLUMNS = (
     "a",
@@ -52,26 +53,16 @@ def stars(p: float) -> str:
 def tukey_p(t: np.ndarray, df: float | np.ndarray, k: int = _K) -> np.ndarray:
     """Tukey-adjusted two-sided p of t statistics among ``k`` means: P(Q > |t|·√2).
 
-    Uses :data:`scipy.stats.studentized_range`. Its integral is slow (milliseconds a value),
-    so values are computed once per distinct ``(|t|, df)``; zero differences give p = 1.
+    :func:`analysis.studentized.studentized_range_sf` (scipy's ``studentized_range`` within
+    1e-10, R's ``ptukey`` rule above 25,000 df), one vectorised call per distinct df; zero
+    differences give p = 1.
     """
     t = np.abs(np.asarray(t, dtype=float))
     df_values = np.broadcast_to(np.asarray(df, dtype=float), t.shape)
     result = np.full(t.shape, np.nan)
-    cache: dict[tuple[float, float], float] = {}
-    for index in np.ndindex(t.shape):
-        key = (float(t[index]), float(df_values[index]))
-        if np.isnan(key[0]):
-            continue
-        if key not in cache:
-            if key[0] == 0.0:
-                cache[key] = 1.0
-            elif np.isinf(key[0]):
-                cache[key] = 0.0
-            else:
-                value = stats.studentized_range.sf(key[0] * np.sqrt(2.0), k, key[1])
-                cache[key] = float(np.clip(value, 0.0, 1.0))
-        result[index] = cache[key]
+    for value in np.unique(df_values[~np.isnan(df_values)]):
+        same = df_values == value
+        result[same] = studentized_range_sf(t[same] * np.sqrt(2.0), k, float(value))
     return result
 
 
@@ -149,7 +140,7 @@ def holm_wide(ratings: np.ndarray) -> pd.DataFrame:
     ratings = _check_matrix(ratings)
     _, se, t, df = _paired(ratings)
     p_unc = 2.0 * stats.t.sf(np.abs(t), df)
-    p_adj = multipletests(p_unc, method="holm")[1]
+    p_adj = batch_holm(p_unc)
     return _frame(ratings, se=se, statistic=t, df=np.full(len(PAIRS), df), p_unc=p_unc, p_adj=p_adj)
 
 
@@ -196,7 +187,7 @@ def pairwise_wilcoxon_wide(ratings: np.ndarray) -> pd.DataFrame:
         p_unc[row] = stats.wilcoxon(
             nonzero, zero_method="wilcox", correction=True, method=_wilcoxon_method(nonzero)
         ).pvalue
-    p_adj = multipletests(p_unc, method="holm")[1]
+    p_adj = batch_holm(p_unc)
     nan = np.full(len(PAIRS), np.nan)
     return _frame(ratings, se=nan, statistic=statistic, df=nan, p_unc=p_unc, p_adj=p_adj)
 
