@@ -20,7 +20,7 @@ from app.agent.style import Style
 _HAIRLINE: Final = PchipInterpolator(
     [0.0, 0.35, 0.62, 0.9, 1.12, 1.28, 1.42, 1.52, 1.66, 1.86, 2.05, 2.3, 2.75, np.pi],
     [1.723, 1.726, 1.731, 1.712, 1.676, 1.634, 1.63,
-     1.664, 1.684, 1.686, 1.668, 1.622, 1.594, 1.59],
+     1.664, 1.684, 1.686, 1.668, 1.612, 1.58, 1.575],
 )  # fmt: skip
 """Height of the hairline (m) against the longitude's magnitude (0 = forehead, π = nape)."""
 

@@ -70,6 +70,8 @@ def _parts(style: Style) -> tuple[list[tuple[str, Part]], dict[str, np.ndarray]]
         ("l_arm", body.build_arm("l", style)),
         ("r_arm", body.build_arm("r", style)),
         ("cavity", mouth.build_cavity(style)),
+        ("l_pocket", mouth.build_pocket("l", style)),
+        ("r_pocket", mouth.build_pocket("r", style)),
         ("upper_teeth", mouth.build_teeth(style, upper=True)),
         ("lower_teeth", mouth.build_teeth(style, upper=False)),
         ("tongue", mouth.build_tongue(style)),

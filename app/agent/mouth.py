@@ -21,17 +21,34 @@ def _follow_jaw(part: Part, weight: np.ndarray) -> Part:
     return part
 
 
-def build_cavity(style: Style) -> Part:
-    """A dark shell lining the mouth; its lower half follows the jaw."""
-    # wider than the mouth at rest, so stretched corners still look into the mouth
-    surface = ellipsoid((0.0, landmarks.MOUTH_Y - 0.003, 0.04), (0.029, 0.017, 0.03))
+def _mouth_shell(style: Style, centre: tuple[float, float, float],
+                 radii: tuple[float, float, float], around: int, rows: int) -> Part:  # fmt: skip
+    """A closed, dark ellipsoid inside the mouth; its lower half follows the jaw."""
     part = grid_part(
-        surface, np.linspace(-np.pi, np.pi, 21)[:-1], np.linspace(np.pi / 2, -np.pi / 2, 12),
+        ellipsoid(centre, radii), np.linspace(-np.pi, np.pi, around)[:-1],
+        np.linspace(np.pi / 2, -np.pi / 2, rows),
         color=style.mouth, material=Material.MOUTH, joint=0, wrap=True,
     )  # fmt: skip
     y, z = part.positions[:, 1], part.positions[:, 2]
     part.occlusion = 0.25 + 0.75 * smoothstep(0.03, 0.08, z)
     return _follow_jaw(part, smoothstep(landmarks.MOUTH_Y + 0.004, landmarks.MOUTH_Y - 0.004, y))
+
+
+def build_cavity(style: Style) -> Part:
+    """A dark shell lining the mouth; its lower half follows the jaw."""
+    # wider than the mouth at rest, so stretched corners still look into the mouth
+    return _mouth_shell(style, (0.0, landmarks.MOUTH_Y - 0.003, 0.04), (0.029, 0.017, 0.03), 21, 12)
+
+
+def build_pocket(side: str, style: Style) -> Part:
+    """The inside of one cheek, behind the mouth's corner and beside the last teeth.
+
+    A laugh stretches the corners past the cavity's narrow front: there the inside of the head
+    (the hair's underside) would show, grey or brown, instead of the mouth's dark red.
+    """
+    sign = 1.0 if side == "l" else -1.0
+    centre = (sign * 0.033, landmarks.MOUTH_Y - 0.001, 0.052)
+    return _mouth_shell(style, centre, (0.0095, 0.013, 0.015), 13, 8)
 
 
 def _tooth_shading(arc: np.ndarray) -> np.ndarray:

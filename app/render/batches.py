@@ -25,7 +25,8 @@ PART_PASS: Final[dict[str, Pass]] = {"head": "skin", "l_eye": "eye", "r_eye": "e
 """Pass of a part (default ``plain``)."""
 
 CULLED_PARTS: Final[frozenset[str]] = frozenset(
-    {"head", "neck", "torso", "l_arm", "r_arm", "cavity", "tongue", "l_eye", "r_eye"}
+    {"head", "neck", "torso", "l_arm", "r_arm", "cavity", "l_pocket", "r_pocket", "tongue"}
+    | {"l_eye", "r_eye"}
     | {f"{side}_{lid}_lid" for side in "lr" for lid in ("upper", "lower")}
 )
 """Parts that are closed (or seen from outside only) and wound outwards."""
