@@ -86,7 +86,7 @@ LATENT_NOISE_RHO = 0.8
 SUBJECT_SD = np.array([20.0, 10.0, 5.0, 8.0, 15.0])
 ARTICULATOR_SECONDS = 0.02
 """Time constant τ of the lips' and jaw's critically damped dynamics toward their targets
-(each direction; the zero-phase response to a step rises 10–90 % in about 120 ms)."""
+(each direction; the zero-phase response to a step rises 10–90 % in about 96 ms)."""
 TRACKER_NOISE_SD = 3.0
 """White noise on every FAP (FAPU), as a face tracker adds."""
 
