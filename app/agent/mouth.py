@@ -47,8 +47,9 @@ def build_pocket(side: str, style: Style) -> Part:
     (the hair's underside) would show, grey or brown, instead of the mouth's dark red.
     """
     sign = 1.0 if side == "l" else -1.0
-    centre = (sign * 0.033, landmarks.MOUTH_Y - 0.001, 0.052)
-    return _mouth_shell(style, centre, (0.0095, 0.013, 0.015), 13, 8)
+    # beside and behind the last teeth, so a three-quarter view still sees them past the corner
+    centre = (sign * 0.035, landmarks.MOUTH_Y + 0.002, 0.05)
+    return _mouth_shell(style, centre, (0.0095, 0.014, 0.013), 13, 8)
 
 
 def _tooth_shading(arc: np.ndarray) -> np.ndarray:
@@ -93,8 +94,9 @@ def build_teeth(style: Style, *, upper: bool) -> Part:
     # warm, the mouth's own dark red, never grey where a wide laugh shows them past the corners.
     occlusion = 1.0 - 0.5 * smoothstep(0.3, 1.0, back)
     colors *= (0.85 - 0.2 * smoothstep(0.25, 0.8, back))[:, None]
-    shadow = smoothstep(0.45, 0.95, back)[:, None]
-    colors = (1 - shadow) * colors + shadow * 0.55 * np.asarray(style.mouth)
+    shadow = smoothstep(0.6, 1.05, back)[:, None]
+    in_shadow = 0.3 * np.asarray(style.teeth) * (1.0, 0.8, 0.72) + 0.35 * np.asarray(style.mouth)
+    colors = (1 - shadow) * colors + shadow * in_shadow
     n = len(positions)
     part = Part(
         positions, triangles, colors, Material.TEETH,
