@@ -159,7 +159,8 @@ def weighted_duration_costs(
     sizes = [v.durations.size for v in views]
     wanted = np.repeat(durations, sizes)
     every = gamma * duration_cost(np.concatenate([v.durations for v in views]), wanted)
-    return np.split(every, np.cumsum(sizes)[:-1])
+    ends = np.cumsum(sizes).tolist()
+    return [every[end - size : end] for end, size in zip(ends, sizes, strict=True)]
 
 
 def _viterbi(
