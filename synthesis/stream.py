@@ -211,6 +211,8 @@ class LaughStream:
         A frame at t is final once every phoneme starting before t + smoothing_s / 2 has its
         segment: later joins cannot reach it.
         """
+        if self._head_brow_ready > i:  # most frames: sampled with an earlier block
+            return
         selection, bounds = self.selection, self.request.boundaries
         half = DEFAULT_SMOOTHING_S / 2.0
         while self._head_brow_ready <= i:
