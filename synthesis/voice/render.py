@@ -234,14 +234,14 @@ def _excitation(
     recipes = np.array(
         [(a.voiced, a.noise, a.closing, a.jitter, a.shimmer) for a in table], dtype=np.float64
     ).reshape(len(table), 5)
-    voiced_class, noise_level = recipes[plan.segment, 0], recipes[plan.segment, 1]
-    f0, frame_voiced = _pitch_samples(prosody, n, sample_rate)
-    voicing = smooth(voiced_class * frame_voiced, 0.003, sample_rate)
+    counts = np.diff(plan.starts)
+    voiced_class, noise_level = np.repeat(recipes[:, 0], counts), np.repeat(recipes[:, 1], counts)
+    voicing = smooth(voiced_class * _frame_voicing(prosody, n, sample_rate), 0.003, sample_rate)
     # The glottis runs only where voicing is on (computing it elsewhere would be thrown away).
     on = np.flatnonzero(voicing > 1e-9)
     closing, jitter, shimmer = recipes[plan.segment[on], 2:].T
     pulses, flow = glottal_source(
-        f0[on],
+        _f0_at(prosody, on, sample_rate),
         sample_rate=sample_rate,
         # Loud laughs are pressed (a sharper closure), soft ones lax.
         closing=closing * (1.6 - intensity),
@@ -285,19 +285,26 @@ def _add_bursts(
             activity[start:stop] = where
 
 
-def _pitch_samples(prosody: Prosody, n: int, sample_rate: float) -> tuple[np.ndarray, np.ndarray]:
-    """Per-sample F0 (interpolated over voiced frames only) and the frame voicing (0/1).
+def _frame_voicing(prosody: Prosody, n: int, sample_rate: float) -> np.ndarray:
+    """The voicing (0/1) of each sample: that of its nearest prosody frame.
 
     Frame ``i`` of the prosody describes the time ``i / rate`` (as :mod:`synthesis.prosody`
-    measures it); a sample takes the voicing of its nearest frame.
+    measures it).
     """
-    times = np.arange(n) / sample_rate
     voiced = prosody.pitch > 0
     if not voiced.any():
-        return np.full(n, 100.0), np.zeros(n)
-    f0 = np.interp(times, np.flatnonzero(voiced) / prosody.rate, prosody.pitch[voiced])
-    frame = np.clip(np.rint(times * prosody.rate).astype(np.int64), 0, prosody.n_frames - 1)
-    return f0, voiced[frame].astype(np.float64)
+        return np.zeros(n)
+    frame = np.rint(np.arange(n) / sample_rate * prosody.rate).astype(np.int64)
+    return voiced[np.minimum(frame, prosody.n_frames - 1)].astype(np.float64)
+
+
+def _f0_at(prosody: Prosody, samples: np.ndarray, sample_rate: float) -> np.ndarray:
+    """F0 at the given sample indices, interpolated over the voiced frames only."""
+    voiced = prosody.pitch > 0
+    if not voiced.any():
+        return np.full(samples.size, 100.0)
+    frames = np.flatnonzero(voiced) / prosody.rate
+    return np.interp(samples / sample_rate, frames, prosody.pitch[voiced])
 
 
 def _in_room(samples: np.ndarray, sample_rate: float, rng: np.random.Generator) -> np.ndarray:
