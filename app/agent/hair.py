@@ -85,13 +85,13 @@ def build_hair(style: Style) -> list[tuple[str, Part]]:
     return [("hair_layer", _bob_layer(style)), ("hair", _bob_shell(style))]
 
 
-UNDERLAYER_TOP = 1.662
+UNDERLAYER_TOP = 1.65
 """Height (m) of the underlayer's upper edge: above it the top layer covers the skull alone."""
 
 
 def _bob_shell(style: Style) -> Part:
     """The bob's underlayer, from under the top layer to its ends at the jaw."""
-    rows = np.linspace(UNDERLAYER_TOP, BOTTOM_Y, 13)
+    rows = np.linspace(UNDERLAYER_TOP, BOTTOM_Y, 11)
     u = np.linspace(0.0, 1.0, 49)
     grid = _ring(rows[:, None], u[None, :])
     shade = 1 - 0.22 * smoothstep(1.65, BOTTOM_Y, rows)[:, None] * np.ones_like(u)
@@ -117,11 +117,11 @@ def _lock_ends(u: np.ndarray) -> np.ndarray:
 def _bob_layer(style: Style) -> Part:
     """The top layer: from the crown over the underlayer, ending in locks above its ends, so
     the bob reads as cut in layers rather than as one helmet."""
-    u = np.linspace(0.0, 1.0, 61)
+    u = np.linspace(0.0, 1.0, 53)
     ends = _lock_ends(u)
     top = np.linspace(0.5 * np.pi, 0.0, 8)[:-1]
     crown = 1.74 + (landmarks.HEAD_TOP_Y + 0.004 - 1.74) * np.sin(top)
-    t = np.linspace(0.0, 1.0, 16)[:, None]
+    t = np.linspace(0.0, 1.0, 13)[:, None]
     rows = np.concatenate([crown[:, None] * np.ones_like(u), 1.74 + t * (ends - 1.74)])
     grid = _ring(rows, u[None, :])
     centre = np.stack(

@@ -103,7 +103,8 @@ vec2 crow_feet(vec3 position) {
     float fan = smoothstep(2.0, 4.5, r) * (1.0 - smoothstep(7.0, 13.0, r))
         * smoothstep(0.0, 2.5, p.x) * (1.0 - smoothstep(0.55, 0.95, abs(angle + 0.15)));
     float raised = (side > 0.0 ? crinkle.x : crinkle.y) * step(0.02, position.z);
-    return vec2(angle * 13.0 - r * 0.12, fan * raised);
+    // the phase in turns: one crease per turn
+    return vec2((angle * 13.0 - r * 0.12) * 0.15915494, fan * raised);
 }
 #endif
 
@@ -206,7 +207,8 @@ void main() {
     // edge is crisp at any tessellation.
     float border = v_aux.x >= 0.0 ? v_aux.y : v_aux.z;
     float lip = smoothstep(-0.00055, 0.00055, border - abs(v_aux.x));
-    float crease = 0.5 + 0.5 * cos(v_crow.x);
+    // a triangle wave, cubed: cheaper than a cosine on llvmpipe and as soft at this size
+    float crease = 1.0 - abs(2.0 * fract(v_crow.x) - 1.0);
     fragment = vec4(mix(v_skin, v_lip, lip) * (1.0 - 0.2 * v_crow.y * crease * crease * crease), 1.0);
 }
 
