@@ -24,6 +24,7 @@ agent and an exported file show the same laugh by construction.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,7 +149,7 @@ class LaughStream:
             layers.append(motion.channels)
             fixed.append(motion.sample(self.times))
         self._fixed = fixed
-        self._layout = ChannelLayout.of([tuple(names) for names in layers])
+        self._layout = _layout_of(tuple(tuple(names) for names in layers))
         self.names = self._layout.names
         self._next = 0
 
@@ -227,3 +228,10 @@ class LaughStream:
                 self.model.headbrow, self.request, selection.indices(), self.times[frames]
             )
             self._head_brow_ready = stop
+
+
+@functools.cache
+def _layout_of(layers: tuple[tuple[str, ...], ...]) -> ChannelLayout:
+    """The layout of a stream's layers, made once per set of layers (there are two: with and
+    without idle motion) rather than for every laugh."""
+    return ChannelLayout.of(list(layers))
