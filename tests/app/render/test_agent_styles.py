@@ -52,10 +52,10 @@ def _pixel(image: np.ndarray, point: tuple[float, float, float], camera: Camera)
     return image[y - 1 : y + 2, x - 1 : x + 2].reshape(-1, 3).mean(axis=0)
 
 
-def _skin_width(image: np.ndarray, row: int) -> int:
-    """Pixels of lit skin (clearly warmer than the blue-grey background) on one row."""
-    red, _, blue = image[row].astype(int).T
-    return int(np.count_nonzero((red - blue > 40) & (red > 150)))
+def _silhouette(image: np.ndarray, row: int) -> int:
+    """Pixels of one row that are not the background (its leftmost pixels)."""
+    background = image[row, :3].astype(int).mean(axis=0)
+    return int(np.count_nonzero(np.abs(image[row].astype(int) - background).sum(axis=1) > 40))
 
 
 def test_the_styles_share_the_rig() -> None:
@@ -86,15 +86,11 @@ def test_the_male_jaw_and_shoulders_are_broader(
     jaw_row = int(project(np.array([[0.0, 1.572, 0.05]]), front, SIZE)[0, 1])
     shoulder_row = int(project(np.array([[0.0, 1.44, 0.0]]), front, SIZE)[0, 1])
     images = {name: r.render(neutral_pose(agents[name]), front) for name, r in renderers.items()}
-    assert _skin_width(images["male"], jaw_row) >= _skin_width(images["female"], jaw_row) + 4
-
-    def clothed(image: np.ndarray) -> int:
-        background = image[shoulder_row, :3].astype(int).mean(axis=0)
-        return int(
-            np.count_nonzero(np.abs(image[shoulder_row].astype(int) - background).sum(1) > 40)
-        )
-
-    assert clothed(images["male"]) >= clothed(images["female"]) * 1.06
+    # below the bob's ends: the jaw alone; 6.5 mm more on each side is about 10 pixels here
+    jaw = {name: _silhouette(image, jaw_row) for name, image in images.items()}
+    assert jaw["male"] >= jaw["female"] + 7, jaw
+    shoulders = {name: _silhouette(image, shoulder_row) for name, image in images.items()}
+    assert shoulders["male"] >= shoulders["female"] * 1.06, shoulders
 
 
 @pytest.mark.parametrize("name", AGENT_STYLES)
