@@ -185,15 +185,16 @@ class LaughStream:
             window = self._lips.window(rows)
             lips = self.model.lipjaw.means(window.theta, window.frames)
         mouth = duchenne_mouth(lips, self._activation[rows], self.request.intensity)
-        self._sample_head_brow(stop - 1)
+        sampled = self._sample_head_brow(stop - 1)
         head_brow = self._head_brow[rows]
         shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
         body = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
         layers = [lips, mouth, head_brow, body, *(values[rows] for values in self._fixed)]
         self._next = stop
         block = self._layout.apply(layers)
-        for _ in range(stop - first):
-            self.selection.advance()
+        if not sampled:  # the forward pass runs well ahead: a frame that sampled skips it
+            for _ in range(stop - first):
+                self.selection.advance()
         return block
 
     def frames_until(self, t: float) -> np.ndarray:
@@ -206,14 +207,15 @@ class LaughStream:
         self.selection.decide_all()
         return self.next_frames(self.n_frames - self._next)
 
-    def _sample_head_brow(self, i: int) -> None:
-        """Make head/brow frames up to ``i`` ready, choosing segments only as far as needed.
+    def _sample_head_brow(self, i: int) -> bool:
+        """Make head/brow frames up to ``i`` ready, choosing segments only as far as needed;
+        True if frames were sampled.
 
         A frame at t is final once every phoneme starting before t + smoothing_s / 2 has its
         segment: later joins cannot reach it.
         """
         if self._head_brow_ready > i:  # most frames: sampled with an earlier block
-            return
+            return False
         selection, bounds = self.selection, self.request.boundaries
         half = DEFAULT_SMOOTHING_S / 2.0
         while self._head_brow_ready <= i:
@@ -228,6 +230,7 @@ class LaughStream:
                 self.model.headbrow, self.request, selection.indices(), self.times[frames]
             )
             self._head_brow_ready = stop
+        return True
 
 
 @functools.cache

@@ -134,7 +134,7 @@ def best_predecessors(
         return np.full(n_current, i), cost[i] + extra
     best = np.empty(n_current, dtype=np.int64)
     value = np.empty(n_current)
-    fill_predecessors(table, cost, weight, extra, best, value, rows=(0, n_current))
+    fill_predecessors(table, cost, weight, extra, best, value)
     return best, value
 
 
@@ -146,15 +146,20 @@ def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of
     best: np.ndarray,
     value: np.ndarray,
     *,
-    rows: tuple[int, int],
-) -> None:
-    """Rows ``rows[0]:rows[1]`` of :func:`best_predecessors` (``weight > 0``), written into
-    ``best`` and ``value`` [shape=(N_current,)]: a live stream spreads one step over frames."""
+    start: int = 0,
+    budget: int | None = None,
+) -> tuple[int, int]:
+    """:func:`best_predecessors` (``weight > 0``) written into ``best`` and ``value``
+    [shape=(N_current,)] for the candidates from ``start`` on, stopping after the candidate
+    that brings the pairs looked at to ``budget`` (None: no limit), so a live stream can
+    spread one step over frames. Returns the first candidate not done (N_current: all) and
+    the pairs looked at."""
     arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
-    start, stop = rows
-    _compiled_step()(
-        arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, stop
+    limit = np.iinfo(np.int64).max if budget is None else int(budget)
+    stop, looked = _compiled_step()(
+        arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, limit
     )
+    return int(stop), int(looked)
 
 
 def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
@@ -165,16 +170,20 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
     best: np.ndarray,
     value: np.ndarray,
     start: int,
-    stop: int,
-) -> None:
-    """The walk of :func:`best_predecessors` (``weight > 0``) for current candidates
-    ``start..stop − 1``, filling ``best`` and ``value``.
+    budget: int,
+) -> tuple[int, int]:
+    """The walk of :func:`best_predecessors` (``weight > 0``) for current candidates from
+    ``start`` on, filling ``best`` and ``value``, until ``budget`` pairs have been looked at;
+    returns the first candidate not done and the pairs looked at.
 
     ``table`` is ``(head_order, head_costs, tail_order, tail_costs)`` of a :class:`JoinTable`.
     """
     head_order, head_costs, tail_order, tail_costs = table
     floor = cost.min()
-    for j in range(start, stop):
+    looked = 0
+    for j in range(start, head_order.shape[0]):
+        if looked >= budget:
+            return j, looked
         top = np.inf
         arg = -1
         ended = False
@@ -185,6 +194,7 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
                 break
             i = head_order[j, r]
             total = cost[i] + join
+            looked += 1
             if total < top or (total == top and i < arg):
                 top = total
                 arg = i
@@ -194,11 +204,13 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
                 break
             i = tail_order[j, r]
             total = cost[i] + join
+            looked += 1
             if total < top or (total == top and i < arg):
                 top = total
                 arg = i
         best[j] = arg
         value[j] = top + target[j]
+    return head_order.shape[0], looked
 
 
 @cache

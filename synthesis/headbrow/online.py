@@ -23,12 +23,12 @@ from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, weighted_duration_costs
 from synthesis.model import LaughRequest
 
-ADVANCE_ROWS: Final[int] = 512
-"""Candidates of the forward pass that one :meth:`OnlineSelection.advance` computes: a live
-stream's frame does a bounded share of the largest steps (719 × 719 pairs on the default
-library), and the pass still runs well ahead of the laugh (about 420 candidates a phoneme,
-3.5 frames a phoneme at 25 fps); with half as many, steps forced by a late decision pile up
-in single frames."""
+ADVANCE_PAIRS: Final[int] = 12_000
+"""Pairs of the forward pass that one :meth:`OnlineSelection.advance` looks at (over one or
+several steps): a live stream's frame does a bounded share (about 50 µs here) of even the
+largest steps (silence → silence: about 52,000 pairs on the default library), and the pass
+still runs ahead of the laugh (about 9,700 pairs a step on average, 3.5 frames a phoneme at
+25 fps)."""
 
 
 class OnlineSelection:
@@ -60,9 +60,9 @@ class OnlineSelection:
         self._durations = np.array([p.duration for p in request.phonemes])
         self._decided: list[int] = []
         self._back: list[np.ndarray] = []
-        self._ancestors = np.zeros((0, 0), dtype=np.int64)
-        """Row s: the candidate of undecided phoneme ``n_decided + s`` that each candidate of
-        the newest forward step descends from."""
+        self._root: np.ndarray | None = None
+        """For each candidate of the newest forward step, the candidate of the first undecided
+        phoneme it descends from (None: to be traced again)."""
         self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
         self._partial: tuple[np.ndarray, np.ndarray, int] | None = None
         """The step being computed over several :meth:`advance` calls: best, value, rows done."""
@@ -102,13 +102,13 @@ class OnlineSelection:
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
 
     def advance(self) -> None:
-        """Do a bounded share of work ahead of need: :data:`ADVANCE_ROWS` candidates of the
+        """Do a bounded share of work ahead of need: about :data:`ADVANCE_PAIRS` pairs of the
         forward pass, over one or several steps (a live stream calls this once per frame, so
         the forward pass is spread over the laugh instead of run in bursts)."""
-        budget = ADVANCE_ROWS
+        budget = ADVANCE_PAIRS
         while self.method == "viterbi" and len(self._back) + 1 < len(self._views) and budget > 0:
-            done, complete = self._forward(rows=budget)
-            budget -= done
+            looked, complete = self._forward(pairs=budget)
+            budget -= looked
             if complete:
                 self._commit_merged()
 
@@ -132,30 +132,29 @@ class OnlineSelection:
             local = local + (1.0 - self._gamma) * np.einsum("ij,ij->i", difference, difference)
         return int(np.argmin(local))
 
-    def _forward(self, *, rows: int | None = None) -> tuple[int, bool]:
-        """Compute the next forward step, or only ``rows`` more of its candidates.
+    def _forward(self, *, pairs: int | None = None) -> tuple[int, bool]:
+        """Compute the next forward step, or only its candidates up to about ``pairs`` pairs.
 
-        Returns the number of candidates computed and whether the step is complete.
+        Returns the pairs looked at and whether the step is complete.
         """
         k = len(self._back) + 1
         table = self._library.joins(self._labels[k - 1], self._labels[k])
         weight = 1.0 - self._gamma
         n = table.shape[0]
+        if weight == 0.0:
+            best, self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
+            return n, self._complete(best)
         if self._partial is None:
-            if weight == 0.0 or (rows is not None and rows >= n):
-                best, self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
-                return n, self._complete(best)
             self._partial = (np.empty(n, dtype=np.int64), np.empty(n), 0)
-        best, value, done = self._partial
-        stop = n if rows is None else min(n, done + rows)
-        fill_predecessors(
-            table, self._cost, weight, self._targets[k], best, value, rows=(done, stop)
+        best, value, start = self._partial
+        stop, looked = fill_predecessors(
+            table, self._cost, weight, self._targets[k], best, value, start=start, budget=pairs
         )
         if stop < n:
             self._partial = (best, value, stop)
-            return stop - done, False
+            return looked, False
         self._partial, self._cost = None, value
-        return stop - done, self._complete(best)
+        return looked, self._complete(best)
 
     def _complete(self, best: np.ndarray) -> bool:
         self._back.append(best)
@@ -165,22 +164,30 @@ class OnlineSelection:
     def _commit_merged(self) -> None:
         """Commit the steps where every survivor path of the newest step has merged.
 
-        The ancestors of the newest step's candidates at each undecided step are carried
-        forward one gather per step; a step is merged when its row holds one candidate, and
-        then so is every earlier one.
+        Each newest candidate's ancestor at the first undecided phoneme is carried forward one
+        gather per step; once they are all one candidate, that phoneme is merged, and the
+        survivors are traced back from the newest step to find the latest merged one.
         """
-        back = self._back[-1]  # into step len(back) - 1, the newest step's predecessor
-        rows = [self._ancestors[:, back]] if self._ancestors.shape[0] else []
-        if len(self._back) - 1 >= len(self._decided):
-            rows.append(back[None, :])
-        if self._cost.size == 1:  # a single candidate: the newest step is decided too
-            rows.append(np.zeros((1, 1), dtype=np.int64))
-        self._ancestors = np.vstack(rows) if rows else np.zeros((0, back.size), np.int64)
-        merged = np.flatnonzero(np.all(self._ancestors == self._ancestors[:, :1], axis=1))
-        if merged.size:
-            last = int(merged[-1]) + 1
-            self._decided.extend(int(v) for v in self._ancestors[:last, 0])
-            self._ancestors = self._ancestors[last:]
+        newest, first = len(self._back), len(self._decided)
+        if self._root is None or first == newest:
+            self._root = self._trace(first)
+        else:
+            self._root = self._root[self._back[-1]]
+        if self._root.min() != self._root.max():
+            return
+        survivors, step = np.arange(self._cost.size), newest
+        while survivors.size > 1:
+            survivors = np.unique(self._back[step - 1][survivors])
+            step -= 1
+        self._backtrack(int(survivors[0]), step)
+        self._root = None if len(self._decided) > newest else self._trace(len(self._decided))
+
+    def _trace(self, step: int) -> np.ndarray:
+        """For each candidate of the newest step, its ancestor at ``step``."""
+        ancestors = np.arange(self._cost.size)
+        for k in range(len(self._back), step, -1):
+            ancestors = self._back[k - 1][ancestors]
+        return ancestors
 
     def _backtrack(self, local: int, step: int) -> None:
         """Commit ``local`` at ``step`` and its ancestors down to the first undecided step."""

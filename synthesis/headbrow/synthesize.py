@@ -132,8 +132,9 @@ def sample_selection(
     gains, shifts = _intensity_transform(
         library, indices, request.intensity, enabled=apply_intensity
     )
-    phoneme = _phoneme_of(request.boundaries, times)
-    values = _stretched(library, indices, request.boundaries, times)
+    bounds = request.boundaries  # a property that sums the durations: once per call
+    phoneme = _phoneme_of(bounds, times)
+    values = _stretched(library, indices, bounds, times)
     values = values * gains[phoneme][:, None] + shifts[phoneme]
     if window > 0 and indices.size > 1:
         first = library.frames[library.offsets[indices]] * gains[:, None] + shifts
@@ -141,7 +142,7 @@ def sample_selection(
         _smooth_joins(
             values,
             jumps=first[1:] - last[:-1],
-            joins=request.boundaries[1:-1],
+            joins=bounds[1:-1],
             times=times,
             window=window,
         )

@@ -16,6 +16,7 @@ from synthesis.headbrow.costs import continuity_cost
 from synthesis.headbrow.joins import (
     HEAD,
     best_predecessors,
+    fill_predecessors,
     join_costs,
     join_table,
     step_loop,
@@ -82,7 +83,7 @@ def test_a_step_equals_the_dense_minimum_over_every_pair(
         else:
             best, value = np.empty(n_current, dtype=np.int64), np.empty(n_current)
             arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
-            step_loop(arrays, cost, weight, target, best, value, 0, n_current)
+            assert step_loop(arrays, cost, weight, target, best, value, 0, 10**9)[0] == n_current
         want_best, want_value = dense_predecessors(last, first, cost, weight)
         np.testing.assert_allclose(value, want_value + target, rtol=1e-12, atol=1e-12)
         np.testing.assert_array_equal(best, want_best)
@@ -201,3 +202,19 @@ def test_steps_spread_over_frames_give_the_offline_choices(rng: np.random.Genera
                 online.advance()
             decided.append(online.index(k))
         assert tuple(decided) == select_segments(library, request).indices
+
+
+def test_a_step_done_in_pieces_equals_the_step_at_once(rng: np.random.Generator) -> None:
+    last, first = clustered_points(rng, 80), clustered_points(rng, 70)
+    table, cost, target = join_table(last, first), rng.exponential(size=80), rng.uniform(size=70)
+    want_best, want_value = best_predecessors(table, cost, 0.05, target)
+    best, value, start, pieces = np.empty(70, dtype=np.int64), np.empty(70), 0, 0
+    while start < 70:
+        start, looked = fill_predecessors(
+            table, cost, 0.05, target, best, value, start=start, budget=50
+        )
+        assert looked >= 1
+        pieces += 1
+    assert pieces > 3
+    np.testing.assert_array_equal(best, want_best)
+    np.testing.assert_array_equal(value, want_value)
