@@ -1,5 +1,6 @@
 """Draw held-out lip/jaw synthesis for one episode: the recorded jaw and lip corners, the CGM
-(boundary smoothing and MLPG) trained without that episode's subject, and the per-phoneme mean.
+(articulatory, boundary cross-fade and MLPG) trained without that episode's subject, and the
+per-phoneme mean.
 
 python docs/make_lipjaw_figure.py CORPUS_DIR [--out docs/images/lipjaw-heldout.png]
 """
@@ -37,7 +38,8 @@ def main() -> None:
     times = np.arange(episode.motion.n_frames) / fps
     fine = np.arange(round(episode.request.duration * 100)) / 100
     curves = {
-        "CGM (boundary)": cgm.predict(episode.request, fps=100),
+        "CGM (articulatory, shipped)": cgm.predict(episode.request, fps=100),
+        "CGM (boundary cross-fade)": cgm.predict(episode.request, fps=100, smoother="boundary"),
         "CGM (MLPG)": cgm.predict(episode.request, fps=100, smoother="mlpg"),
         "phoneme mean": mean.predict(episode.request, fps=100),
     }
@@ -47,7 +49,7 @@ def main() -> None:
         axis.plot(
             times, episode.motion.column(channel), "k.", ms=4, label=f"recorded ({fps:g} fps)"
         )
-        for (name, track), style in zip(curves.items(), ("C0-", "C3-", "C2--"), strict=True):
+        for (name, track), style in zip(curves.items(), ("C0-", "C1:", "C3-", "C2--"), strict=True):
             axis.plot(fine[: track.n_frames], track.column(channel), style, lw=1.4, label=name)
         for start, label in zip(bounds[:-1], episode.request.labels, strict=True):
             axis.axvline(start, color="0.85", lw=0.8, zorder=0)
