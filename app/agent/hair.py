@@ -47,6 +47,8 @@ def _face_gap(y: np.ndarray) -> np.ndarray:
 def _ring(y: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Hair points at nominal height ``y`` [shape=(R, 1)] and ``u`` ∈ [0, 1] [shape=(1, C)]."""
     gap = np.maximum(_face_gap(y), 0.0)
+    # closed above the fringe's parting: no hairline slit where the opening narrows to nothing
+    gap = gap * smoothstep(0.02, 0.12, gap)
     theta = gap + u * (2 * np.pi - 2 * gap)
     # the lower edge rises from the jaw beside the face to the nape
     back = smoothstep(1.5, 2.9, np.abs(np.angle(np.exp(1j * theta))))
