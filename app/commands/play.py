@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.commands.render import add_performance_options, parse_size, performance_voice
+from app.commands.render import (
+    add_performance_options,
+    add_render_scale_option,
+    parse_size,
+    performance_voice,
+    render_scale_of,
+)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,12 +31,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--view", choices=("front", "side", "three-quarter"), default="front", help="camera"
     )
     parser.add_argument("--mute", action="store_true", help="no sound (the wall clock drives)")
+    add_render_scale_option(parser)
     add_performance_options(parser)
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
+    render_scale = render_scale_of(args)
     from app.agent.model import build_agent
     from app.agent.pose import PoseTrack
     from app.render.camera import preset
@@ -43,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     )
     model = build_agent(args.agent)
     track = PoseTrack(model, performance.animation)
-    window = Window(model, WindowOptions(size=size, fullscreen=args.fullscreen))
+    options = WindowOptions(size=size, fullscreen=args.fullscreen, render_scale=render_scale)
+    window = Window(model, options)
     sound = None if args.mute else performance.sound
     audio: AudioClock | None = None
     clock: Clock

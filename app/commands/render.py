@@ -33,6 +33,24 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def add_render_scale_option(parser: argparse.ArgumentParser) -> None:
+    """``--render-scale S``: the agent's internal resolution fixed (``play`` and ``run``)."""
+    parser.add_argument(
+        "--render-scale",
+        type=float,
+        metavar="S",
+        help="draw the agent at S (0.25-1.0) of the window's resolution instead of adapting it"
+        " to hold 60 fps (1.0: always full resolution)",
+    )
+
+
+def render_scale_of(args: argparse.Namespace) -> float | None:
+    """The checked ``--render-scale`` (None: adaptive)."""
+    from app.render.scaled import check_scale
+
+    return None if args.render_scale is None else check_scale(args.render_scale)
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "render",

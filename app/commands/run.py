@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from app.commands.render import parse_size
+from app.commands.render import add_render_scale_option, parse_size, render_scale_of
 from app.errors import CommandError
 
 if TYPE_CHECKING:
@@ -39,6 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--db", type=Path, help="study database (default: the study's database)")
     parser.add_argument("--size", default="1280x720", help="window size WxH")
     parser.add_argument("--fullscreen", action="store_true", help="fill the primary monitor")
+    add_render_scale_option(parser)
     parser.add_argument(
         "--no-setup", action="store_true", help="skip the setup screen and start at once"
     )
@@ -58,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
     from experiment.plan import check_participant_id
 
     size = parse_size(args.size)
+    render_scale = render_scale_of(args)
     check_participant_id(args.participant)
     config = load_config(args.config)
     database = args.db if args.db is not None else config.database
@@ -72,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
         cache=args.cache or default_cache(),
         size=size,
         fullscreen=args.fullscreen,
+        render_scale=render_scale,
         setup=not args.no_setup,
         redo=args.redo,
     )

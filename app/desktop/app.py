@@ -271,14 +271,10 @@ class DesktopApp:
         self._last = now
         runner = self.runner
         pose = self.agent.pose(now - self._origin, runner.performance_time() if runner else 0.0)
-        width, height = self.window.framebuffer_size
-        ctx = self.window.ctx
-        ctx.screen.use()
-        ctx.viewport = (0, 0, width, height)
         camera = FramedCamera(
             self.camera.eye,
             self.camera.target,
             self.camera.fov_y,
             shift=(AGENT_SHARE - 1.0) * self._framing,
         )
-        self.window.renderer.draw(pose, camera, aspect=width / max(height, 1))
+        self.window.draw_pose(pose, camera, now)

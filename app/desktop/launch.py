@@ -26,6 +26,8 @@ class DesktopOptions:
         Fill the primary monitor from the start (F11 toggles it).
     vsync : bool
         Swap on the display's refresh (off: as fast as possible, for benchmarks).
+    render_scale : float or None
+        The agent's internal resolution as a share of the window's (None: adaptive).
     setup : bool
         Show the experimenter's setup screen first (off: start the session at once).
     redo : bool
@@ -40,6 +42,7 @@ class DesktopOptions:
     size: tuple[int, int] = (1280, 720)
     fullscreen: bool = False
     vsync: bool = True
+    render_scale: float | None = None
     setup: bool = True
     redo: bool = False
     max_trials: int | None = None
@@ -120,7 +123,13 @@ def _open(
 
     stack.callback(close_database)
     window = Window(
-        model, WindowOptions(size=options.size, fullscreen=options.fullscreen, vsync=options.vsync)
+        model,
+        WindowOptions(
+            size=options.size,
+            fullscreen=options.fullscreen,
+            vsync=options.vsync,
+            render_scale=options.render_scale,
+        ),
     )
     stack.callback(window.close)
     gui = Gui(window)

@@ -1,6 +1,8 @@
 """The agent in a glfw window: vsync, resizing, fullscreen, Esc quits.
 
-The main loop is short: ask the injected clock for the time, pick the pose, draw, swap.
+The main loop is short: ask the injected clock for the time, pick the pose, draw, swap. The
+agent is drawn at the internal resolution its :class:`~app.render.scaled.ScaleController` picks
+from the frame times on that clock (or at a fixed ``render_scale``) and upscaled to the window.
 """
 
 from __future__ import annotations
@@ -12,11 +14,12 @@ from typing import Any
 import numpy as np
 
 from app.agent.model import AgentModel
-from app.agent.pose import PoseTrack
+from app.agent.pose import Pose, PoseTrack
 from app.errors import CommandError
 from app.render.camera import Camera
 from app.render.clock import Clock
 from app.render.renderer import Renderer
+from app.render.scaled import ScaleController, ScaledScene
 
 
 @dataclass(frozen=True, slots=True)
@@ -27,6 +30,9 @@ class WindowOptions:
     title: str = "laughlab"
     linger: float = 0.5
     """Seconds the last frame stays after the performance ends."""
+    render_scale: float | None = None
+    """The agent's internal resolution as a share of the window's (None: adaptive, kept
+    within the 60 fps budget by :class:`~app.render.scaled.ScaleController`)."""
 
 
 class Window:
@@ -56,6 +62,11 @@ class Window:
         glfw.set_key_callback(self.handle, self._on_key)
         self.ctx = moderngl.create_context()
         self.renderer = Renderer(self.ctx, model)
+        self.scene = ScaledScene(self.ctx, self.renderer)
+        fixed = options.render_scale
+        self.scale = (
+            ScaleController(probe=options.vsync) if fixed is None else ScaleController((fixed,))
+        )
 
     def _on_key(self, window: Any, key: int, _scancode: int, action: int, _mods: int) -> None:
         import glfw
@@ -76,10 +87,12 @@ class Window:
         return bool(glfw.window_should_close(self.handle))
 
     def draw(self, track: PoseTrack, seconds: float, camera: Camera) -> None:
-        width, height = self.framebuffer_size
-        self.ctx.screen.use()
-        self.ctx.viewport = (0, 0, width, height)
-        self.renderer.draw(track.at(seconds), camera, aspect=width / max(height, 1))
+        self.draw_pose(track.at(seconds), camera, seconds)
+
+    def draw_pose(self, pose: Pose, camera: Camera, now: float) -> None:
+        """Draw the agent in ``pose`` filling the window; ``now`` (the loop's clock, s) times
+        the frames for the scale controller."""
+        self.scene.draw(pose, camera, self.framebuffer_size, self.scale.update(now))
 
     def swap(self) -> None:
         import glfw
@@ -96,6 +109,7 @@ class Window:
     def close(self) -> None:
         import glfw
 
+        self.scene.release()
         self.renderer.release()
         glfw.destroy_window(self.handle)
         glfw.terminate()
