@@ -108,7 +108,8 @@ class SegmentLibrary:
         Per-channel normalisation (the channel's standard deviation over ``frames``).
 
     Derived on construction: ``first_normalized`` and ``last_normalized`` [shape=(S, 11)],
-    ``intensity_slope`` [shape=(11,)] (see :func:`_intensity_slope`) and the per-class views.
+    ``intensity_slope`` [shape=(11,)] (see :func:`_intensity_slope`) and the per-class views;
+    on first use per pair of classes, the Viterbi's join tables (:meth:`joins`).
     """
 
     frames: np.ndarray = field(repr=False)
