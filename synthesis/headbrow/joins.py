@@ -156,7 +156,7 @@ def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of
     the pairs looked at."""
     arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
     limit = np.iinfo(np.int64).max if budget is None else int(budget)
-    stop, looked = _compiled_step()(
+    stop, looked = compiled(step_loop)(
         arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, limit
     )
     return int(stop), int(looked)
@@ -214,8 +214,9 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
 
 
 @cache
-def _compiled_step() -> Callable[..., Any]:
+def compiled(loop: Callable[..., Any]) -> Callable[..., Any]:
+    """``loop`` compiled by numba, on first use (the machine code is cached on disk)."""
     import numba
 
-    compiled: Callable[..., Any] = numba.njit(cache=True, nogil=True)(step_loop)
-    return compiled
+    machine_code: Callable[..., Any] = numba.njit(cache=True, nogil=True)(loop)
+    return machine_code

@@ -20,7 +20,7 @@ from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma
 from synthesis.headbrow.joins import best_predecessors, fill_predecessors
 from synthesis.headbrow.library import SegmentLibrary
-from synthesis.headbrow.select import DEFAULT_GAMMA, weighted_duration_costs
+from synthesis.headbrow.select import DEFAULT_GAMMA, greedy_choice, weighted_duration_costs
 from synthesis.model import LaughRequest
 
 ADVANCE_PAIRS: Final[int] = 12_000
@@ -124,13 +124,8 @@ class OnlineSelection:
 
     def _greedy_next(self) -> int:
         k = len(self._decided)
-        view = self._views[k]
-        local = self._targets[k]
-        if k > 0:
-            previous = self._views[k - 1].last[self._decided[-1]]
-            difference = view.first - previous
-            local = local + (1.0 - self._gamma) * np.einsum("ij,ij->i", difference, difference)
-        return int(np.argmin(local))
+        previous = self._views[k - 1].last[self._decided[-1]] if k else None
+        return greedy_choice(self._views[k], self._targets[k], previous, 1.0 - self._gamma)
 
     def _forward(self, *, pairs: int | None = None) -> tuple[int, bool]:
         """Compute the next forward step, or only its candidates up to about ``pairs`` pairs.

@@ -19,7 +19,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma, duration_cost, sequence_costs, total_cost
-from synthesis.headbrow.joins import best_predecessors
+from synthesis.headbrow.joins import best_predecessors, compiled
 from synthesis.headbrow.library import ClassView, SegmentLibrary
 from synthesis.model import LaughRequest
 
@@ -140,16 +140,37 @@ def scored_selection(
 def _greedy(views: list[ClassView], durations: np.ndarray, gamma: float) -> list[int]:
     """Left to right, each segment minimising γ C_dur + (1 − γ) C_cont to the previous one."""
     chosen: list[int] = []
-    previous: np.ndarray | None = None
-    for view, target in zip(views, weighted_duration_costs(views, durations, gamma), strict=True):
-        local = target
-        if previous is not None:
-            difference = view.first - previous
-            local = local + (1.0 - gamma) * np.einsum("ij,ij->i", difference, difference)
-        j = int(np.argmin(local))
-        chosen.append(j)
-        previous = view.last[j]
+    for k, target in enumerate(weighted_duration_costs(views, durations, gamma)):
+        previous = views[k - 1].last[chosen[-1]] if k else None
+        chosen.append(greedy_choice(views[k], target, previous, 1.0 - gamma))
     return chosen
+
+
+def greedy_choice(
+    view: ClassView, target: np.ndarray, previous: np.ndarray | None, weight: float
+) -> int:
+    """The candidate of ``view`` minimising ``target_j + weight ‖first_j − previous‖²`` (the
+    first one on equal values); ``previous=None``: ``target_j`` alone."""
+    if previous is None:
+        return int(np.argmin(target))
+    choice: int = compiled(greedy_loop)(view.first, target, previous, float(weight))
+    return choice
+
+
+def greedy_loop(first: np.ndarray, target: np.ndarray, previous: np.ndarray, weight: float) -> int:
+    """The loop of :func:`greedy_choice` (compiled by numba; this is also its plain form)."""
+    best = 0
+    top = np.inf
+    for j in range(first.shape[0]):
+        join = 0.0
+        for channel in range(first.shape[1]):
+            difference = first[j, channel] - previous[channel]
+            join += difference * difference
+        total = target[j] + weight * join
+        if total < top:
+            top = total
+            best = j
+    return best
 
 
 def weighted_duration_costs(
