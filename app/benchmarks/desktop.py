@@ -2,26 +2,29 @@
 
 - ``window_fps``: median frames per second of the real loop (:class:`~app.desktop.DesktopApp`,
   setup screen over the idle agent, vsync off) in a 1280×720 window under a private Xvfb with
-  Mesa's llvmpipe. Skipped (no key) where Xvfb or a GL window is not available.
+  Mesa's llvmpipe, the agent at its adaptive render scale (:mod:`app.render.scaled`);
+  ``window_render_scale`` the scale it settled on; ``window_fps_full`` the same loop at scale
+  1.0, measured in turns with it (:mod:`app.benchmarks.scale_ab`); ``window_fps_low1`` and
+  ``window_fps_low1_full`` the 1 % lows (the 1st percentile of per-frame fps) of each.
+  Skipped (no keys) where Xvfb or a GL window is not available.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 WARMUP_FRAMES = 20
 
 
-def _measure(frames: int) -> float:
+def _measure(frames: int) -> dict[str, float]:
     from app.agent.model import build_agent
+    from app.benchmarks.scale_ab import ScaleComparison, compare_scales
     from app.desktop.app import DesktopApp
     from app.desktop.gui import Gui
     from app.desktop.setup import SetupState
@@ -42,23 +45,30 @@ def _measure(frames: int) -> float:
         try:
             setup = SetupState(config, db, "P01", sound)
             app = DesktopApp(window, gui, model, setup, cache=SpeechCache(folder))
-            stamps: list[float] = []
-            for _ in range(WARMUP_FRAMES + frames):
+            for _ in range(WARMUP_FRAMES):
                 app.step()
-                stamps.append(time.perf_counter())
+            measured = compare_scales(window, app.step, frames)
         finally:
             sound.close()
             gui.close()
             window.close()
             db.close()
-    durations = np.diff(stamps[WARMUP_FRAMES:])
-    return 1.0 / float(np.median(durations))
+    return {
+        "window_fps": ScaleComparison.fps(measured.adaptive),
+        "window_fps_full": ScaleComparison.fps(measured.full),
+        "window_fps_low1": ScaleComparison.low_fps(measured.adaptive),
+        "window_fps_low1_full": ScaleComparison.low_fps(measured.full),
+        "window_render_scale": measured.scale,
+    }
 
 
-def _measure_apart(frames: int, display: str) -> float:
+def _measure_apart(frames: int, display: str) -> dict[str, float]:
     """:func:`_measure` in a child process on ``display``: Mesa refuses a GLX window in a
     process that has already made an EGL context (the offscreen benchmarks run before this)."""
-    code = f"from app.benchmarks.desktop import _measure; print(_measure({int(frames)}))"
+    code = (
+        "import json; from app.benchmarks.desktop import _measure;"
+        f" print(json.dumps(_measure({int(frames)})))"
+    )
     done = subprocess.run(
         [sys.executable, "-c", code],
         capture_output=True,
@@ -70,20 +80,21 @@ def _measure_apart(frames: int, display: str) -> float:
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["no output"])[-1]
         raise RuntimeError(f"the window process failed ({last})")
-    return float(done.stdout.strip().splitlines()[-1])
+    return {key: float(value) for key, value in json.loads(done.stdout.splitlines()[-1]).items()}
 
 
 def run(quick: bool) -> dict[str, Any]:
     from app.benchmarks.display import virtual_display
+    from app.benchmarks.scale_ab import BLOCKS
     from app.errors import CommandError
 
     try:
         with virtual_display() as display:
             frames = 120 if quick else 600
-            return {
-                "window_fps": _measure_apart(frames, display),
-                "repetitions": {"window_fps": frames - 1},  # frame-to-frame intervals
-            }
+            figures: dict[str, Any] = _measure_apart(frames, display)
+            counted = BLOCKS * max(2, frames // BLOCKS)  # frame-to-frame intervals per mode
+            figures["repetitions"] = {key: counted for key in figures if "fps" in key}
+            return figures
     except (CommandError, RuntimeError, subprocess.SubprocessError) as error:
         print(f"bench: window_fps not measured: {error}", file=sys.stderr)
         return {}
