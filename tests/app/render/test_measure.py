@@ -94,8 +94,11 @@ def test_the_lips_do_not_shut_between_the_calls_of_a_bout(
     between = between_calls(measures, apexes)[sustained]
     assert between.size >= 2
     assert measures.mouth_opening[between].min() > 0.02
-    # ...and they still open and close with the calls
-    assert measures.mouth_opening[apexes].min() > 4 * measures.mouth_opening[between].max()
+    # ...and they still open and close with the calls: every call opens the mouth at least
+    # three times as wide as it is anywhere between the calls (3.2-3.9 for the shipped laughs
+    # with the articulatory smoother, whose lips follow their targets through critically damped
+    # dynamics; 4.4-6.9 with the boundary cross-fade, whose lips move faster than recorded ones)
+    assert measures.mouth_opening[apexes].min() > 3 * measures.mouth_opening[between].max()
 
 
 @pytest.mark.parametrize("name", LAUGHS)
