@@ -39,8 +39,9 @@ FRAME_BUDGET = 1.0 / 60.0
 WINDOW_FRAMES = 30
 """Frames whose median interval decides a step (about half a second at 60 fps)."""
 
-SLOW = 1.1
-"""Step down when the median interval exceeds the budget by this factor (under ~54 fps)."""
+SLOW = 1.03
+"""Step down when the median interval exceeds the budget by this factor (under ~58 fps; with
+vsync the intervals sit at the refresh, 16.7 ms, or jump to twice it)."""
 
 ROOM = 0.85
 """Step up when the frame predicted at the next level up stays under this share of the budget."""
@@ -48,8 +49,11 @@ ROOM = 0.85
 STALL = 1.0
 """Intervals this long or longer (s) are a stall (a session loading its media), not a frame."""
 
-HELPED = 0.95
-"""A step down must bring the median interval under this share of the one before it."""
+WORSE = 1.02
+"""A step down is undone when the median interval after it exceeds the one before by this
+factor: the upscale cost more than the smaller picture saved. (Merely no faster is kept: a
+window's median on a shared machine varies by a few per cent, more than the gain of one
+level.)"""
 
 PROBE_WINDOWS = 8
 """Windows a step that was undone holds further steps that way, doubled each time it happens
@@ -89,7 +93,7 @@ class ScaleController:
     level up (the median × the ratio of pixels, an overestimate since the screens and the swap
     do not shrink) fits in ``ROOM`` × budget, one level up. The gap between the two thresholds
     (the pixel ratio of neighbouring levels is about 1.4) is the hysteresis. A step the next
-    window undoes (a smaller picture that was no faster, a larger one that was too slow) holds
+    window undoes (a smaller picture that was slower, a larger one that was too slow) holds
     steps that way for ``PROBE_WINDOWS`` windows, twice as long each time it happens again: the
     scale settles instead of flickering, also where drawing smaller does not pay.
 
@@ -150,7 +154,7 @@ class ScaleController:
         for way in self._hold:
             self._hold[way] = max(0, self._hold[way] - 1)
         slow = interval > self.budget * SLOW
-        if (stepped == 1 and interval > self._before * HELPED) or (stepped == -1 and slow):
+        if (stepped == 1 and interval > self._before * WORSE) or (stepped == -1 and slow):
             self._hold[stepped] = self._patience  # undone: not that way again for a while
             self._patience = min(2 * self._patience, MAX_PROBE_WINDOWS)
             self._step(-stepped, interval)

@@ -77,17 +77,25 @@ def test_steps_back_up_only_with_room_and_never_flickers() -> None:
     assert controller.scale == 1.0
 
 
-def test_a_smaller_picture_that_is_no_faster_is_undone_and_held() -> None:
-    """Where the frame does not shrink with the pixels (the cost is elsewhere), stay at 1.0."""
+def test_a_smaller_picture_that_is_slower_is_undone_and_held() -> None:
+    """Where the upscale costs more than the smaller picture saves, stay at 1.0."""
     controller = ScaleController()
     clock = FrameClock(controller)
-    scales = clock.run(0.025, windows=2)
-    assert controller.scale == 1.0
+    upscale_dear = lambda scale: 0.025 + (0.004 if scale < 1.0 else 0.0)  # noqa: E731
+    scales = clock.run(upscale_dear, windows=2)
+    assert controller.scale == 1.0  # tried, slower, undone
     assert 0.85 in scales
-    tried = clock.run(0.025, windows=PROBE_WINDOWS + 2)
+    tried = clock.run(upscale_dear, windows=PROBE_WINDOWS + 2)
     assert tried.count(0.85) == WINDOW_FRAMES  # one more try after the hold
-    tried = clock.run(0.025, windows=2 * PROBE_WINDOWS)
+    tried = clock.run(upscale_dear, windows=2 * PROBE_WINDOWS)
     assert 0.85 not in tried[: (2 * PROBE_WINDOWS - 2) * WINDOW_FRAMES]  # held twice as long
+
+
+def test_a_smaller_picture_that_is_merely_no_faster_is_kept() -> None:
+    controller = ScaleController()
+    clock = FrameClock(controller)
+    clock.run(0.025, windows=5)
+    assert controller.scale == LEVELS[-1]
 
 
 def test_vsync_probes_upward_and_backs_off_when_too_slow() -> None:
