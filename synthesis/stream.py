@@ -17,9 +17,11 @@ of time, all cheap) — and then computes frames as the laugh's time advances:
 and over them what the corpus cannot hold (:mod:`synthesis.layers`, the Duchenne display, its
 mouth following the lips of those frames; :mod:`synthesis.body.laughing`, the laughing body,
 whose head lift the PD controllers follow too); then the layers are combined by one
-:class:`~synthesis.layers.ChannelLayout`. The offline
-:func:`synthesis.realize.realize` is this stream asked for all its frames at once, so a live
-agent and an exported file show the same laugh by construction.
+:class:`~synthesis.layers.ChannelLayout`. With the greedy choice (the live default) every
+choice is made when the laugh is prepared, so steps 1–3 run then for the whole laugh, in one
+pass, and a live frame is a copy of its row. The offline :func:`synthesis.realize.realize` is
+this stream asked for all its frames at once, so a live agent and an exported file show the same
+laugh by construction.
 """
 
 from __future__ import annotations
@@ -152,6 +154,11 @@ class LaughStream:
         self._layout = _layout_of(tuple(tuple(names) for names in layers))
         self.names = self._layout.names
         self._next = 0
+        self._computed: np.ndarray | None = None
+        if selection == "greedy" and self.n_frames:
+            # Every greedy choice is made, so nothing of the laugh waits on its playing: all of
+            # it in one pass now (a fraction of a millisecond), and each live frame a copy.
+            self._computed = self._compute(0, self.n_frames)
 
     @property
     def layout(self) -> ChannelLayout:
@@ -176,9 +183,16 @@ class LaughStream:
         """The values of the next ``count`` frames (fewer at the end) [shape=(n, len(names))]."""
         first = self._next
         stop = min(self.n_frames, first + max(0, int(count)))
-        rows = slice(first, stop)
         if stop == first:
             return np.zeros((0, len(self.names)))
+        self._next = stop
+        if self._computed is not None:
+            return self._computed[first:stop].copy()
+        return self._compute(first, stop)
+
+    def _compute(self, first: int, stop: int) -> np.ndarray:
+        """Frames ``first`` to ``stop`` of every layer, combined."""
+        rows = slice(first, stop)
         if self._lip_values is not None:
             lips = self._lip_values[rows]
         else:
@@ -190,7 +204,6 @@ class LaughStream:
         shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
         body = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
         layers = [lips, mouth, head_brow, body, *(values[rows] for values in self._fixed)]
-        self._next = stop
         block = self._layout.apply(layers)
         if not sampled:  # the forward pass runs well ahead: a frame that sampled skips it
             for _ in range(stop - first):
