@@ -166,6 +166,10 @@ def test_the_window_shows_the_upscaled_picture(
 def test_the_upscale_shader_leaves_no_gl_error(
     offscreen: OffscreenRenderer, scene: ScaledScene, apex: Pose
 ) -> None:
+    # GL error flags stay set until read: drain what earlier tests of the shared context left
+    for _ in range(16):
+        if offscreen.ctx.error == "GL_NO_ERROR":
+            break
     scaled_frame(scene, apex, _camera(), SIZE, 0.85)
     assert offscreen.ctx.error == "GL_NO_ERROR"
     assert isinstance(scene.program, moderngl.Program)
