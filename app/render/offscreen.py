@@ -92,6 +92,10 @@ class OffscreenRenderer:
 
     def release(self) -> None:
         self.renderer.release()
+        if self.ctx.fbo in (self._draw_target, self._read_target):
+            # Unbind first: a framebuffer deleted while bound leaves the context pointing at a
+            # dead name, and the next framebuffer made in it fails (GL_INVALID_OPERATION).
+            self.ctx.detect_framebuffer(0).use()
         for target in {self._draw_target, self._read_target}:
             target.release()
 

@@ -108,3 +108,18 @@ def test_backdrop_copy_and_multisampled_frames_agree(
     assert np.abs(copied - drawn).mean() < 1.5
     top, bottom = copied[:3].mean(axis=(0, 1)), copied[-3:, :3].mean(axis=(0, 1))
     assert top.sum() > bottom.sum()  # the background's light end is at the top
+
+
+def test_a_released_renderer_leaves_the_context_clean(
+    model: AgentModel, gl_context: moderngl.Context
+) -> None:
+    for _ in range(16):  # GL error flags stay set until read: drain what earlier tests left
+        if gl_context.error == "GL_NO_ERROR":
+            break
+    first = OffscreenRenderer(model, (64, 36), ctx=gl_context)
+    first.render(pose_from_values(model, {}), preset("front"))
+    first.release()  # its framebuffer was still bound
+    second = OffscreenRenderer(model, (64, 36), ctx=gl_context)
+    assert gl_context.error == "GL_NO_ERROR"
+    assert second.render(pose_from_values(model, {}), preset("front")).shape == (36, 64, 3)
+    second.release()
