@@ -239,13 +239,9 @@ def lip_jaw_motion(
     rho = LATENT_NOISE_RHO ** (25.0 / fps)
     latent_noise = _ar1(rng, n_frames, LATENT_NOISE_SD, rho)
     # The noise is the motor commands': the articulators smooth it as they smooth the targets.
-    lips = articulate(target + latent_noise @ MIXING.T, fps) + truth.subject_offsets[subject]
+    commands = target + latent_noise @ MIXING.T
+    lips = critically_damped(commands, fps, ARTICULATOR_SECONDS) + truth.subject_offsets[subject]
     return lips + rng.normal(0.0, TRACKER_NOISE_SD, size=lips.shape)
-
-
-def articulate(target: np.ndarray, fps: float, seconds: float = ARTICULATOR_SECONDS) -> np.ndarray:
-    """Articulators following ``target`` [shape=(T, d)]: critically damped, zero phase."""
-    return critically_damped(target, fps, seconds)
 
 
 def _pulses(

@@ -126,11 +126,9 @@ class Scores:
     sums: np.ndarray = field(default_factory=lambda: np.zeros((5, len(LIP_JAW_CHANNELS))))
     smoothness: Smoothness = field(default_factory=Smoothness)
 
-    def add(
-        self, truth: np.ndarray, predicted: np.ndarray, boundaries: np.ndarray | None = None
-    ) -> None:
-        if boundaries is not None:
-            self.smoothness.add(predicted, boundaries)
+    def add(self, truth: np.ndarray, predicted: np.ndarray, boundaries: np.ndarray) -> None:
+        """One episode; ``boundaries``: its frames that start a new phoneme."""
+        self.smoothness.add(predicted, boundaries)
         self.sse += float(((truth - predicted) ** 2).sum())
         self.n += truth.shape[0]
         self.sums += np.stack(
