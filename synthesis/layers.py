@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS, channel_unit
 from synthesis.model import Animation, LaughRequest
 
@@ -258,6 +259,15 @@ class ChannelLayout:
         if self.closures.size:
             out[:, self.closures] = np.minimum(out[:, self.closures], 1024.0)
         return out
+
+    def add(self, rows: np.ndarray, layer: int, values: np.ndarray) -> None:
+        """Add layer ``layer``'s values [shape=(T, C_layer)] into combined ``rows``
+        [shape=(T, len(names))] in place, after :meth:`apply` was given zeros for it: a layer
+        that is known later than the others. Its channels must add up (no eyelid closures)."""
+        source, target = self.added[layer]
+        if self.maxed[layer][0].size:
+            raise SynthesisError(f"layer {layer} has eyelid closures: it cannot be added later")
+        rows[:, target] += values[:, source]
 
     def animation(self, fps: float, values: np.ndarray) -> Animation:
         """An animation of combined ``values`` [shape=(T, len(names))] (from :meth:`apply`)."""

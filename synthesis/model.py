@@ -173,6 +173,8 @@ class LaughRequest:
     phonemes: tuple[Phoneme, ...]
     prosody: Prosody | None = None
     intensity: float = 0.8
+    _boundaries: np.ndarray = field(init=False, repr=False, compare=False)
+    """Kept from the checks: every part of the realizer asks for them."""
 
     def __post_init__(self) -> None:
         phonemes = tuple(self.phonemes)
@@ -187,6 +189,9 @@ class LaughRequest:
         if not (0.0 <= intensity <= 1.0):
             raise SynthesisError(f"intensity={self.intensity!r} must be in [0, 1]")
         object.__setattr__(self, "intensity", intensity)
+        boundaries = np.concatenate([[0.0], np.cumsum([p.duration for p in phonemes])])
+        boundaries.setflags(write=False)
+        object.__setattr__(self, "_boundaries", boundaries)
         total = self.duration
         if total > MAX_REQUEST_SECONDS:
             raise SynthesisError(
@@ -202,7 +207,7 @@ class LaughRequest:
 
     @property
     def duration(self) -> float:
-        return float(sum(p.duration for p in self.phonemes))
+        return float(self._boundaries[-1])
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -210,8 +215,8 @@ class LaughRequest:
 
     @property
     def boundaries(self) -> np.ndarray:
-        """Start times of each phoneme plus the end time, seconds [shape=(K + 1,)]."""
-        return np.concatenate([[0.0], np.cumsum([p.duration for p in self.phonemes])])
+        """Start times of each phoneme plus the end time, seconds [shape=(K + 1,)], read-only."""
+        return self._boundaries
 
     @classmethod
     def from_intervals(
@@ -323,8 +328,8 @@ class Track:
         object.__setattr__(self, "fps", check_fps(self.fps))
         channels = tuple(self.channels)
         names = [c.name for c in channels]
-        duplicates = sorted({n for n in names if names.count(n) > 1})
-        if duplicates:
+        if len(set(names)) < len(names):
+            duplicates = sorted({n for n in names if names.count(n) > 1})
             raise SynthesisError(f"duplicate channel names {duplicates}")
         object.__setattr__(self, "channels", channels)
         values = _frozen_array(self.values, name="values", ndim=2)

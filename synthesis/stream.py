@@ -54,6 +54,9 @@ from synthesis.model import LaughRequest, check_fps, check_seed
 from synthesis.voice.contour import with_prosody
 
 SELECTION_METHODS = ("viterbi", "greedy")
+
+HEAD_BROW_LAYER, BODY_LAYER = 2, 3
+"""The layers added to a stream's rows as segments are chosen (the others at the start)."""
 """How head/eyebrow segments are chosen: eq. 4's exact minimum, or the paper's greedy pass."""
 
 
@@ -122,9 +125,11 @@ class LaughStream:
         self.n_frames = round(self.request.duration * self.fps)
         self.times = np.arange(self.n_frames) / self.fps
         self._lips = model.lipjaw.inputs(self.request, self.times, seed=options.seed)
-        self._lip_values = None
-        if smoother != "boundary":  # a whole-laugh trajectory, computed at the start
-            self._lip_values = model.lipjaw.trajectory(self._lips, fps=self.fps, smoother=smoother)
+        if smoother == "boundary":
+            window = self._lips.window(slice(0, self.n_frames))
+            lips = model.lipjaw.means(window.theta, window.frames)
+        else:  # a whole-laugh trajectory
+            lips = model.lipjaw.trajectory(self._lips, fps=self.fps, smoother=smoother)
         self.selection = OnlineSelection(model.headbrow, self.request, method=selection)
         if selection == "greedy":
             # Greedy choices need only the past: make them all now (microseconds each).
@@ -133,32 +138,29 @@ class LaughStream:
         self._head_brow_ready = 0
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
         self._body = BodyController(fps=self.fps, gains=model.body, seed=options.seed)
-        layers = [
-            LIP_JAW_CHANNELS,
-            MOUTH_CHANNELS,
-            HEAD_BROW_CHANNELS,
-            body_channels(),
-            DUCHENNE_CHANNELS,
-            LAUGHING_BODY_CHANNELS,
-        ]
-        self._activation = activation(self.request, self.times)
+        layers = [LIP_JAW_CHANNELS, MOUTH_CHANNELS, HEAD_BROW_CHANNELS, body_channels()]
+        layers += [DUCHENNE_CHANNELS, LAUGHING_BODY_CHANNELS]
+        activation_ = activation(self.request, self.times)
         laughing = laughing_body(self.request, self.times)
         # the PD controllers follow the head as it is shown: the synthesized pitch and the lift
         self._head_lift = laughing[:, LAUGHING_BODY_CHANNELS.index("head_pitch")]
-        fixed = [duchenne_face(self.request, self.times), laughing]
+        values = [lips, duchenne_mouth(lips, activation_, self.request.intensity)]
+        values += [np.zeros((self.n_frames, len(names))) for names in layers[2:4]]
+        values += [duchenne_face(self.request, self.times), laughing]
         if idle:
             motion = IdleMotion(options.seed, amplitude=IDLE_AMPLITUDE)
             layers.append(motion.channels)
-            fixed.append(motion.sample(self.times))
-        self._fixed = fixed
+            values.append(motion.sample(self.times))
         self._layout = _layout_of(tuple(tuple(names) for names in layers))
         self.names = self._layout.names
+        # Every layer but head/brows and the body they drive, combined for the whole laugh
+        # now; those two are added to these rows as their segments are chosen.
+        self._rows = self._layout.apply(values)
+        self._ready = 0
+        """Rows of :attr:`_rows` complete (head/brows and body added)."""
         self._next = 0
-        self._computed: np.ndarray | None = None
-        if selection == "greedy" and self.n_frames:
-            # Every greedy choice is made, so nothing of the laugh waits on its playing: all of
-            # it in one pass now (a fraction of a millisecond), and each live frame a copy.
-            self._computed = self._compute(0, self.n_frames)
+        if selection == "greedy":  # every choice made: nothing of the laugh waits on its playing
+            self._complete(self.n_frames)
 
     @property
     def layout(self) -> ChannelLayout:
@@ -186,29 +188,25 @@ class LaughStream:
         if stop == first:
             return np.zeros((0, len(self.names)))
         self._next = stop
-        if self._computed is not None:
-            return self._computed[first:stop].copy()
-        return self._compute(first, stop)
+        if self._ready < stop:
+            self._complete(stop)
+        elif self._ready < self.n_frames:  # the forward pass runs ahead while frames wait
+            for _ in range(stop - first):
+                self.selection.advance()
+        return self._rows[first:stop].copy()
 
-    def _compute(self, first: int, stop: int) -> np.ndarray:
-        """Frames ``first`` to ``stop`` of every layer, combined."""
-        rows = slice(first, stop)
-        if self._lip_values is not None:
-            lips = self._lip_values[rows]
-        else:
-            window = self._lips.window(rows)
-            lips = self.model.lipjaw.means(window.theta, window.frames)
-        mouth = duchenne_mouth(lips, self._activation[rows], self.request.intensity)
-        sampled = self._sample_head_brow(stop - 1)
+    def _complete(self, stop: int) -> None:
+        """Complete rows up to ``stop`` at least: every head/brow frame whose segments are
+        final is sampled, and its head/brow values and the body following them are added."""
+        self._sample_head_brow(stop - 1)
+        rows = slice(self._ready, self._head_brow_ready)
         head_brow = self._head_brow[rows]
         shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
         body = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
-        layers = [lips, mouth, head_brow, body, *(values[rows] for values in self._fixed)]
-        block = self._layout.apply(layers)
-        if not sampled:  # the forward pass runs well ahead: a frame that sampled skips it
-            for _ in range(stop - first):
-                self.selection.advance()
-        return block
+        block = self._rows[rows]
+        self._layout.add(block, HEAD_BROW_LAYER, head_brow)
+        self._layout.add(block, BODY_LAYER, body)
+        self._ready = self._head_brow_ready
 
     def frames_until(self, t: float) -> np.ndarray:
         """All frames due by time ``t`` (s) not yet emitted [shape=(n, len(names))]."""
@@ -220,15 +218,13 @@ class LaughStream:
         self.selection.decide_all()
         return self.next_frames(self.n_frames - self._next)
 
-    def _sample_head_brow(self, i: int) -> bool:
-        """Make head/brow frames up to ``i`` ready, choosing segments only as far as needed;
-        True if frames were sampled.
+    def _sample_head_brow(self, i: int) -> None:
+        """Sample the head/brow frames up to ``i`` and every later one already final,
+        choosing segments only as far as needed.
 
         A frame at t is final once every phoneme starting before t + smoothing_s / 2 has its
         segment: later joins cannot reach it.
         """
-        if self._head_brow_ready > i:  # most frames: sampled with an earlier block
-            return False
         selection, bounds = self.selection, self.request.boundaries
         half = DEFAULT_SMOOTHING_S / 2.0
         while self._head_brow_ready <= i:
@@ -243,7 +239,6 @@ class LaughStream:
                 self.model.headbrow, self.request, selection.indices(), self.times[frames]
             )
             self._head_brow_ready = stop
-        return True
 
 
 @functools.cache

@@ -21,13 +21,13 @@ not to the bending chest). The arm joints ``l/r_shoulder`` are not driven (0).
 
 from __future__ import annotations
 
-import math
 from typing import Final
 
 import numpy as np
 
 from synthesis.body.gains import DEFAULT_GAINS, PDGains, discretise
 from synthesis.body.noise import PerlinNoise1D
+from synthesis.compiled import compiled
 from synthesis.errors import SynthesisError
 from synthesis.faps import AXES, BODY_JOINTS, body_channels
 from synthesis.model import Track, check_fps
@@ -49,22 +49,53 @@ def _column(joint: str, axis: str) -> int:
 
 
 class _Follower:
-    """One PD controller advanced one frame at a time (plain floats: fast and reproducible)."""
+    """One PD controller: its discrete transition and its state (plain floats)."""
 
-    __slots__ = ("a11", "a12", "a21", "a22", "b1", "b2", "position", "velocity")
+    __slots__ = ("coefficients", "position", "velocity")
 
     def __init__(self, kp: float, kd: float, fps: float, start: float = 0.0) -> None:
         transition, gain = discretise(kp, kd, fps)
-        self.a11, self.a12 = float(transition[0, 0]), float(transition[0, 1])
-        self.a21, self.a22 = float(transition[1, 0]), float(transition[1, 1])
-        self.b1, self.b2 = float(gain[0]), float(gain[1])
+        self.coefficients = np.array(
+            [transition[0, 0], transition[0, 1], transition[1, 0], transition[1, 1], *gain[:2]],
+            dtype=np.float64,
+        )
+        """``a11, a12, a21, a22, b1, b2`` of ``x ← A x + b · target``."""
         self.position, self.velocity = start, 0.0
 
-    def advance(self, target: float) -> float:
-        position = self.a11 * self.position + self.a12 * self.velocity + self.b1 * target
-        self.velocity = self.a21 * self.position + self.a22 * self.velocity + self.b2 * target
-        self.position = position
-        return position
+
+def follow_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
+    head: np.ndarray,
+    previous: float,
+    fps: float,
+    shares: tuple[float, float],
+    torso: np.ndarray,
+    shoulder: np.ndarray,
+    state: np.ndarray,
+) -> float:
+    """Both PD controllers over ``head`` (pitch per frame): torso positions into ``torso``,
+    shoulder positions into ``shoulder``; returns the last head pitch.
+
+    ``state`` [shape=(2, 8)] holds per controller (torso, shoulder) ``a11 a12 a21 a22 b1 b2``
+    then position and velocity, updated in place. ``shares`` is ``(torso_share,
+    shoulder_gain)``. Compiled by numba (:func:`synthesis.compiled.compiled`); this plain form
+    gives the same bits.
+    """
+    torso_share, shoulder_gain = shares
+    for i in range(head.shape[0]):
+        value = head[i]
+        speed = abs((value - previous) * fps)
+        previous = value
+        c, target = state[0], torso_share * value
+        position = c[0] * c[6] + c[1] * c[7] + c[4] * target
+        c[7] = c[2] * c[6] + c[3] * c[7] + c[5] * target
+        c[6] = position
+        torso[i] = position
+        c, target = state[1], shoulder_gain * speed
+        position = c[0] * c[6] + c[1] * c[7] + c[4] * target
+        c[7] = c[2] * c[6] + c[3] * c[7] + c[5] * target
+        c[6] = position
+        shoulder[i] = position
+    return previous
 
 
 def _noise(generators: list[PerlinNoise1D], times: np.ndarray, frequency: float) -> np.ndarray:
@@ -141,23 +172,29 @@ class BodyController:
             raise SynthesisError(f"head pitch must be a finite 1-D array, got shape {head.shape}")
         if head.size == 0:
             return np.zeros((0, len(BODY_CHANNELS)))
+        if not np.isfinite(head).all():
+            bad = int(np.flatnonzero(~np.isfinite(head))[0])
+            frame = self._frame + bad
+            raise SynthesisError(
+                f"head pitch must be a finite 1-D array ({float(head[bad])!r} at frame {frame})"
+            )
         gains = self.gains
-        values = head.tolist()
         if self._previous is None:
-            self._torso.position = gains.torso_share * values[0]
-            self._previous = values[0]
+            self._torso.position = gains.torso_share * float(head[0])
+            self._previous = float(head[0])
         torso, shoulder = np.empty(head.size), np.empty(head.size)
-        previous = self._previous
-        for i, value in enumerate(values):
-            if not math.isfinite(value):
-                raise SynthesisError(
-                    f"head pitch must be a finite 1-D array ({value!r} at frame {self._frame + i})"
-                )
-            speed = abs((value - previous) * self.fps)
-            previous = value
-            torso[i] = self._torso.advance(gains.torso_share * value)
-            shoulder[i] = self._shoulder.advance(gains.shoulder_gain * speed)
-        self._previous = previous
+        state = np.array(
+            [
+                [*follower.coefficients, follower.position, follower.velocity]
+                for follower in (self._torso, self._shoulder)
+            ]
+        )
+        shares = (float(gains.torso_share), float(gains.shoulder_gain))
+        self._previous = compiled(follow_loop)(
+            head, self._previous, float(self.fps), shares, torso, shoulder, state
+        )
+        for follower, row in zip((self._torso, self._shoulder), state, strict=True):
+            follower.position, follower.velocity = float(row[6]), float(row[7])
         noise = self._noise_rows(head.size)
         return _assemble(torso, shoulder, noise, gains)
 

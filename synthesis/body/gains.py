@@ -14,6 +14,7 @@ are then exactly those of the continuous response, at every frame rate: no insta
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
@@ -103,6 +104,7 @@ class PDGains:
 DEFAULT_GAINS: Final[PDGains] = PDGains()
 
 
+@functools.lru_cache(maxsize=64)
 def discretise(kp: float, kd: float, fps: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact one-frame transition of ``α̈ = kp (u − α) − kd α̇`` with ``u`` held.
 
@@ -126,4 +128,7 @@ def discretise(kp: float, kd: float, fps: float) -> tuple[np.ndarray, np.ndarray
     decay = math.exp(sigma * dt)
     system = np.array([[0.0, 1.0], [-kp, -kd]])
     transition = decay * (math.cosh(x) * np.eye(2) + sinhc * dt * (system - sigma * np.eye(2)))
-    return transition, (np.eye(2) - transition)[:, 0]
+    gain = (np.eye(2) - transition)[:, 0]
+    for array in (transition, gain):  # cached: shared by every controller of these gains
+        array.setflags(write=False)
+    return transition, gain

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Final
 
 import numpy as np
@@ -23,10 +24,7 @@ class PerlinNoise1D:
     __slots__ = ("_gradients",)
 
     def __init__(self, seed: int | tuple[int, ...] = 0) -> None:
-        generator = np.random.default_rng(seed)
-        permutation = generator.permutation(LATTICE)
-        gradients = generator.uniform(-1.0, 1.0, size=LATTICE)
-        self._gradients = gradients[permutation]
+        self._gradients = _gradients(seed)
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
         """Noise at positions ``x`` (any shape), in [-1, 1]."""
@@ -40,6 +38,17 @@ class PerlinNoise1D:
         far = g1 * (t - 1.0)
         fade = t * t * t * (t * (t * 6.0 - 15.0) + 10.0)
         return 2.0 * (near + fade * (far - near))
+
+
+@functools.lru_cache(maxsize=256)
+def _gradients(seed: int | tuple[int, ...]) -> np.ndarray:
+    """The shuffled lattice gradients of ``seed`` (read-only: made once per seed, as every
+    laugh's body controller asks for the same few)."""
+    generator = np.random.default_rng(seed)
+    permutation = generator.permutation(LATTICE)
+    gradients = generator.uniform(-1.0, 1.0, size=LATTICE)[permutation]
+    gradients.setflags(write=False)
+    return gradients
 
 
 def perlin_1d(x: np.ndarray | float, *, seed: int | tuple[int, ...] = 0) -> np.ndarray:

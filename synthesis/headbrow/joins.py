@@ -21,15 +21,19 @@ its own loops; :func:`step_loop` is the same loop uncompiled, for tests.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cache
-from typing import Any, Final
+from typing import Final
 
 import numpy as np
 
+from synthesis.compiled import compiled
+
 HEAD: Final[int] = 32
 """Predecessors per candidate stored in the head block of a :class:`JoinTable`."""
+
+NO_LIMIT: Final[int] = np.iinfo(np.int64).max
+"""The pair budget of a whole step."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -60,6 +64,11 @@ class JoinTable:
         """``(N_current, N_previous)``."""
         rows, head = self.head_order.shape
         return int(rows), int(head + self.tail_order.shape[1])
+
+    @property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(head_order, head_costs, tail_order, tail_costs)``, as :func:`step_loop` takes them."""
+        return self.head_order, self.head_costs, self.tail_order, self.tail_costs
 
     def ranked(self) -> tuple[np.ndarray, np.ndarray]:
         """Whole rows: the predecessors [shape=(N_current, N_previous)] and their costs."""
@@ -154,12 +163,37 @@ def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of
     that brings the pairs looked at to ``budget`` (None: no limit), so a live stream can
     spread one step over frames. Returns the first candidate not done (N_current: all) and
     the pairs looked at."""
-    arrays = (table.head_order, table.head_costs, table.tail_order, table.tail_costs)
-    limit = np.iinfo(np.int64).max if budget is None else int(budget)
+    limit = NO_LIMIT if budget is None else int(budget)
     stop, looked = compiled(step_loop)(
-        arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, limit
+        table.arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, limit
     )
     return int(stop), int(looked)
+
+
+def forward_steps(
+    tables: Sequence[JoinTable], targets: Sequence[np.ndarray], cost: np.ndarray, weight: float
+) -> tuple[list[np.ndarray], np.ndarray]:
+    """Successive whole Viterbi steps, from the path costs ``cost`` of the phoneme before the
+    first table: the best predecessors of every step and the path costs after the last.
+
+    The offline pass: one compiled call a step and nothing else between them (a live stream
+    spreads its steps with :func:`fill_predecessors` instead).
+    """
+    backs: list[np.ndarray] = []
+    if weight == 0.0:
+        for table, target in zip(tables, targets, strict=True):
+            best, cost = best_predecessors(table, cost, weight, target)
+            backs.append(best)
+        return backs, cost
+    loop, weight = compiled(step_loop), float(weight)
+    cost = np.asarray(cost, np.float64)
+    for table, target in zip(tables, targets, strict=True):
+        rows = table.head_order.shape[0]
+        best, value = np.empty(rows, dtype=np.int64), np.empty(rows)
+        loop(table.arrays, cost, weight, target, best, value, 0, NO_LIMIT)
+        backs.append(best)
+        cost = value
+    return backs, cost
 
 
 def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
@@ -177,46 +211,39 @@ def step_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
     returns the first candidate not done and the pairs looked at.
 
     ``table`` is ``(head_order, head_costs, tail_order, tail_costs)`` of a :class:`JoinTable`.
+    Every pair of a row's head block is summed without a branch (the minimum, then the lowest
+    index reaching it); the tail is walked only while the bound of its cheapest join can still
+    reach that minimum: the head's last join is the tail's lower bound.
     """
     head_order, head_costs, tail_order, tail_costs = table
     floor = cost.min()
+    width, tail_width = head_order.shape[1], tail_order.shape[1]
+    totals = np.empty(width)
     looked = 0
     for j in range(start, head_order.shape[0]):
         if looked >= budget:
             return j, looked
         top = np.inf
-        arg = -1
-        ended = False
-        for r in range(head_order.shape[1]):
-            join = weight * head_costs[j, r]
-            if floor + join > top:  # no predecessor left can reach the best sum
-                ended = True
-                break
-            i = head_order[j, r]
-            total = cost[i] + join
-            looked += 1
-            if total < top or (total == top and i < arg):
-                top = total
-                arg = i
-        for r in range(tail_order.shape[1] if ended else 0, tail_order.shape[1]):
-            join = weight * tail_costs[j, r]
-            if floor + join > top:
-                break
-            i = tail_order[j, r]
-            total = cost[i] + join
-            looked += 1
-            if total < top or (total == top and i < arg):
-                top = total
-                arg = i
+        for r in range(width):
+            total = cost[head_order[j, r]] + weight * head_costs[j, r]
+            totals[r] = total
+            top = min(top, total)
+        arg = cost.size
+        for r in range(width):
+            if totals[r] == top:
+                arg = min(arg, head_order[j, r])
+        looked += width
+        if tail_width and floor + weight * head_costs[j, width - 1] <= top:
+            for r in range(tail_width):
+                join = weight * tail_costs[j, r]
+                if floor + join > top:  # no predecessor left can reach the best sum
+                    break
+                i = tail_order[j, r]
+                total = cost[i] + join
+                looked += 1
+                if total < top or (total == top and i < arg):
+                    top = total
+                    arg = i
         best[j] = arg
         value[j] = top + target[j]
     return head_order.shape[0], looked
-
-
-@cache
-def compiled(loop: Callable[..., Any]) -> Callable[..., Any]:
-    """``loop`` compiled by numba, on first use (the machine code is cached on disk)."""
-    import numba
-
-    machine_code: Callable[..., Any] = numba.njit(cache=True, nogil=True)(loop)
-    return machine_code

@@ -18,7 +18,7 @@ import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma
-from synthesis.headbrow.joins import best_predecessors, fill_predecessors
+from synthesis.headbrow.joins import best_predecessors, fill_predecessors, forward_steps
 from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, greedy_choice, weighted_duration_costs
 from synthesis.model import LaughRequest
@@ -96,8 +96,18 @@ class OnlineSelection:
             while len(self._decided) < len(self._views):
                 self._decided.append(self._greedy_next())
             return
-        while len(self._back) + 1 < len(self._views):
+        if self._partial is not None:  # finish the step in progress
             self._forward()
+        first = len(self._back) + 1
+        labels, tables = self._labels, self._library.joins
+        backs, self._cost = forward_steps(
+            [tables(labels[k - 1], labels[k]) for k in range(first, len(labels))],
+            self._targets[first:],
+            self._cost,
+            1.0 - self._gamma,
+        )
+        self._back.extend(backs)
+        self.forward_steps += len(backs)
         if len(self._decided) < len(self._views):
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
 

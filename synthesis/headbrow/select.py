@@ -17,9 +17,10 @@ from typing import Final, Literal
 
 import numpy as np
 
+from synthesis.compiled import compiled
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma, duration_cost, sequence_costs, total_cost
-from synthesis.headbrow.joins import best_predecessors, compiled
+from synthesis.headbrow.joins import forward_steps
 from synthesis.headbrow.library import ClassView, SegmentLibrary
 from synthesis.model import LaughRequest
 
@@ -190,12 +191,8 @@ def _viterbi(
     """The candidates minimising eq. 4 exactly, by dynamic programming over the phonemes."""
     views = [library.view(label) for label in labels]
     targets = weighted_duration_costs(views, durations, gamma)
-    cost = targets[0]
-    backpointers = []
-    for k in range(1, len(views)):
-        table = library.joins(labels[k - 1], labels[k])
-        best, cost = best_predecessors(table, cost, 1.0 - gamma, targets[k])
-        backpointers.append(best)
+    tables = [library.joins(labels[k - 1], labels[k]) for k in range(1, len(views))]
+    backpointers, cost = forward_steps(tables, targets[1:], targets[0], 1.0 - gamma)
     path = [int(np.argmin(cost))]
     for best in reversed(backpointers):
         path.append(int(best[path[-1]]))

@@ -29,9 +29,11 @@ from typing import Final
 
 import numpy as np
 
+from synthesis.compiled import compiled
 from synthesis.errors import SynthesisError
 from synthesis.faps import channel_unit
 from synthesis.headbrow.library import HEAD_BROW_CHANNELS, SegmentLibrary
+from synthesis.headbrow.sampling import smooth_loop, stretch_loop
 from synthesis.headbrow.select import DEFAULT_GAMMA, Method, Selection, select_segments
 from synthesis.model import LaughRequest, Track, check_fps
 
@@ -132,20 +134,27 @@ def sample_selection(
     gains, shifts = _intensity_transform(
         library, indices, request.intensity, enabled=apply_intensity
     )
-    bounds = request.boundaries  # a property that sums the durations: once per call
+    bounds = request.boundaries
+    durations = np.diff(bounds)
+    start = library.offsets[indices]
+    length = library.offsets[indices + 1] - start
+    segments = (start, length, passes(durations, library.durations[indices]))
+    values = np.empty((times.size, len(HEAD_BROW_CHANNELS)))
+    times = np.asarray(times, dtype=np.float64)
     phoneme = _phoneme_of(bounds, times)
-    values = _stretched(library, indices, bounds, times)
-    values = values * gains[phoneme][:, None] + shifts[phoneme]
+    scale = (gains, shifts)
+    compiled(stretch_loop)(
+        library.frames, segments, bounds, durations, scale, times, phoneme, values
+    )
     if window > 0 and indices.size > 1:
-        first = library.frames[library.offsets[indices]] * gains[:, None] + shifts
-        last = library.frames[library.offsets[indices + 1] - 1] * gains[:, None] + shifts
-        _smooth_joins(
-            values,
-            jumps=first[1:] - last[:-1],
-            joins=bounds[1:-1],
-            times=times,
-            window=window,
+        first = library.frames[start] * gains[:, None] + shifts
+        last = library.frames[start + length - 1] * gains[:, None] + shifts
+        joins, half = bounds[1:-1], window / 2.0
+        span = (
+            np.searchsorted(times, joins - half, side="right"),
+            np.searchsorted(times, joins + half, side="left"),
         )
+        compiled(smooth_loop)(values, first[1:] - last[:-1], joins, times, span, half)
     return values
 
 
@@ -168,27 +177,6 @@ def passes(phoneme_duration: np.ndarray, segment_duration: np.ndarray) -> np.nda
     return np.where(count % 2 == 0, count + 1, count)
 
 
-def _stretched(
-    library: SegmentLibrary, indices: np.ndarray, boundaries: np.ndarray, times: np.ndarray
-) -> np.ndarray:
-    """Each segment resampled over its phoneme (ping-pong when very long) [shape=(T, 11)]."""
-    k = _phoneme_of(boundaries, times)
-    durations = np.diff(boundaries)
-    count = passes(durations, library.durations[indices])[k]
-    progress = np.clip((times - boundaries[k]) / durations[k], 0.0, 1.0) * count
-    lap = np.minimum(np.floor(progress), count - 1)
-    within = progress - lap
-    u = np.where(lap % 2 == 0, within, 1.0 - within)
-    segment = indices[k]
-    start = library.offsets[segment]
-    length = library.offsets[segment + 1] - start
-    position = u * (length - 1)
-    low = np.minimum(np.floor(position).astype(np.int64), length - 2)
-    fraction = (position - low)[:, None]
-    frames = library.frames
-    return frames[start + low] * (1.0 - fraction) + frames[start + low + 1] * fraction
-
-
 def _intensity_transform(
     library: SegmentLibrary, indices: np.ndarray, intensity: float, *, enabled: bool
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -199,26 +187,3 @@ def _intensity_transform(
     ratio = (INTENSITY_OFFSET + intensity) / (INTENSITY_OFFSET + source)
     shifts = np.outer(intensity - source, library.intensity_slope)
     return np.clip(ratio, *INTENSITY_GAIN_RANGE), shifts
-
-
-def _smooth_joins(
-    values: np.ndarray,
-    *,
-    jumps: np.ndarray,
-    joins: np.ndarray,
-    times: np.ndarray,
-    window: float,
-) -> None:
-    """Split each join's jump [shape=(K − 1, 11)] into two linear ramps (in place)."""
-    half = window / 2.0
-    low = np.searchsorted(times, joins - half, side="right")
-    high = np.searchsorted(times, joins + half, side="left")
-    counts = high - low
-    if counts.sum() == 0:
-        return
-    join = np.repeat(np.arange(joins.size), counts)
-    frame = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
-    frame += low[join]
-    offset = times[frame] - joins[join]
-    ramp = 0.5 * (1.0 - np.abs(offset) / half) * np.where(offset < 0, 1.0, -1.0)
-    np.add.at(values, frame, ramp[:, None] * jumps[join])
