@@ -14,13 +14,14 @@ frame by frame alike.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS, channel_unit
-from synthesis.model import Animation, LaughRequest
+from synthesis.model import Animation, Channel, LaughRequest
 
 DUCHENNE_CHANNELS = (
     "raise_l_cornerlip",
@@ -271,5 +272,10 @@ class ChannelLayout:
 
     def animation(self, fps: float, values: np.ndarray) -> Animation:
         """An animation of combined ``values`` [shape=(T, len(names))] (from :meth:`apply`)."""
-        units = [channel_unit(n) for n in self.names]
-        return Animation.from_names(fps, self.names, units, values)
+        return Animation(fps, _channels(self.names), values)
+
+
+@functools.cache
+def _channels(names: tuple[str, ...]) -> tuple[Channel, ...]:
+    """The channels of a layout's names, made once per layout (they are immutable)."""
+    return tuple(Channel(name, channel_unit(name)) for name in names)

@@ -137,7 +137,9 @@ class LaughStream:
         self._head_brow = np.empty((self.n_frames, len(HEAD_BROW_CHANNELS)))
         self._head_brow_ready = 0
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
-        self._body = BodyController(fps=self.fps, gains=model.body, seed=options.seed)
+        self._body = BodyController(
+            fps=self.fps, gains=model.body, seed=options.seed, frames=self.n_frames
+        )
         layers = [LIP_JAW_CHANNELS, MOUTH_CHANNELS, HEAD_BROW_CHANNELS, body_channels()]
         layers += [DUCHENNE_CHANNELS, LAUGHING_BODY_CHANNELS]
         activation_ = activation(self.request, self.times)

@@ -145,7 +145,9 @@ class BodyController:
     __slots__ = ("_block", "_block_start", "_frame", "_generators", "_previous", "_shoulder",
                  "_torso", "fps", "gains")  # fmt: skip
 
-    def __init__(self, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0) -> None:
+    def __init__(
+        self, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0, frames: int = 0
+    ) -> None:
         self.fps = check_fps(fps)
         self.gains = gains
         self._generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
@@ -155,6 +157,10 @@ class BodyController:
         self._frame = 0
         self._block = np.zeros((0, len(AXES)))
         self._block_start = 0
+        if frames > 0:  # a laugh of known length: its noise now, so no later step makes any
+            self._block = _noise(
+                self._generators, np.arange(frames) / self.fps, gains.noise_frequency
+            )
 
     @property
     def frame(self) -> int:

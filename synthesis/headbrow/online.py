@@ -59,6 +59,8 @@ class OnlineSelection:
         self._views = [library.view(label) for label in request.labels]
         self._durations = np.array([p.duration for p in request.phonemes])
         self._decided: list[int] = []
+        self._chosen = np.array([v.indices[0] for v in self._views], dtype=np.int64)
+        """Library index per phoneme: decided ones, then each class's first segment."""
         self._back: list[np.ndarray] = []
         self._root: np.ndarray | None = None
         """For each candidate of the newest forward step, the candidate of the first undecided
@@ -84,17 +86,17 @@ class OnlineSelection:
 
     def indices(self, *, placeholder: int | None = None) -> np.ndarray:
         """Decided indices, then ``placeholder`` (default: each class's first segment)."""
-        out = [int(v.indices[0]) if placeholder is None else placeholder for v in self._views]
-        for k, local in enumerate(self._decided):
-            out[k] = int(self._views[k].indices[local])
-        return np.array(out, dtype=np.int64)
+        out = self._chosen.copy()
+        if placeholder is not None:
+            out[len(self._decided) :] = placeholder
+        return out
 
     def decide_all(self) -> None:
         """Decide every phoneme now, as the offline realizer does: the forward pass is run to
         the end without checking for merged survivors, then one backtrack commits the rest."""
         if self.method == "greedy":
             while len(self._decided) < len(self._views):
-                self._decided.append(self._greedy_next())
+                self._commit([self._greedy_next()])
             return
         if self._partial is not None:  # finish the step in progress
             self._forward()
@@ -124,7 +126,7 @@ class OnlineSelection:
 
     def _decide_more(self) -> None:
         if self.method == "greedy":
-            self._decided.append(self._greedy_next())
+            self._commit([self._greedy_next()])
             return
         if len(self._back) + 1 == len(self._views):  # the forward pass is complete
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
@@ -199,4 +201,11 @@ class OnlineSelection:
         path = [local]
         for k in range(step, len(self._decided), -1):
             path.append(int(self._back[k - 1][path[-1]]))
-        self._decided.extend(reversed(path))
+        self._commit(path[::-1])
+
+    def _commit(self, locals_: list[int]) -> None:
+        """Decide the next phonemes: candidates ``locals_`` of their classes."""
+        for local in locals_:
+            k = len(self._decided)
+            self._decided.append(local)
+            self._chosen[k] = self._views[k].indices[local]
