@@ -137,6 +137,7 @@ class DesktopApp:
             self._keys()
         if self.runner is not None and self.mode == "session":
             self.runner.update()
+        self.gui.prepare()
         self._draw_agent()
         self.gui.render()
         if hook is not None:

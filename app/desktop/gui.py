@@ -1,7 +1,10 @@
 """ImGui in the agent's glfw window: context, fonts, the participants' style, one frame.
 
 The recipe of imgui-bundle's own glfw backend (glfw is imported before imgui_bundle): ImGui
-takes the window's input callbacks, and each frame is drawn after the agent, before the swap.
+takes the window's input callbacks, and each frame is drawn after the agent, before the swap,
+by :class:`~app.desktop.imgui_gl.ScreensRenderer`. A frame's screens are finished
+(:meth:`Gui.prepare`) before the agent is drawn: when they differ from the last frame's, the
+window redraws all of itself; otherwise only its damage, the screens included.
 """
 
 from __future__ import annotations
@@ -35,7 +38,8 @@ class Gui:
     def __init__(self, window: Window) -> None:
         import glfw  # noqa: F401 -- imgui_bundle's glfw backend needs glfw imported first
         from imgui_bundle import imgui
-        from imgui_bundle.python_backends.glfw_backend import GlfwRenderer
+
+        from app.desktop.imgui_gl import ScreensRenderer
 
         self.window = window
         self.context = imgui.create_context()
@@ -43,9 +47,10 @@ class Gui:
         io.set_ini_filename(None)  # no imgui.ini left in the lab's working folder
         _, height = window.framebuffer_size
         self.fonts: Fonts = load_fonts(height)
-        self.renderer = GlfwRenderer(window.handle)
+        self.renderer = ScreensRenderer(window.handle, window.ctx)
         apply_style(self.fonts.body)
         self.frame = Frame()
+        self._prepared = False
 
     @property
     def io(self) -> Any:
@@ -62,12 +67,25 @@ class Gui:
         self.frame = Frame()
         return self.frame
 
-    def render(self) -> None:
-        """Draw this frame's windows over what is already in the back buffer."""
+    def prepare(self) -> None:
+        """Finish this frame's screens (after the last ImGui call, before the agent is drawn);
+        ask the window for a whole frame when they changed."""
         from imgui_bundle import imgui
 
         imgui.render()
-        self.renderer.render(imgui.get_draw_data())
+        if self.renderer.changed(imgui.get_draw_data()):
+            self.window.redraw_all()
+        self._prepared = True
+
+    def render(self) -> None:
+        """Draw this frame's windows over what is already in the back buffer, inside the
+        window's damage."""
+        from imgui_bundle import imgui
+
+        if not self._prepared:
+            raise RuntimeError("Gui.prepare() must finish the screens before the agent is drawn")
+        self._prepared = False
+        self.renderer.render(imgui.get_draw_data(), self.window.damage)
 
     def close(self) -> None:
         from imgui_bundle import imgui

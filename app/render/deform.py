@@ -33,6 +33,8 @@ class FaceDeformation:
             np.abs(normals).max(axis=(0, 2)) > MOVED_THRESHOLD
         )
         mesh_vertices = model.face_vertices[moved]
+        self.vertices = mesh_vertices
+        """[shape=(M,)] the mesh vertices FAPs move."""
         row_of = np.empty(len(order), dtype=np.int64)
         row_of[order] = np.arange(len(order))
         self.rows = row_of[mesh_vertices]
@@ -46,6 +48,9 @@ class FaceDeformation:
             dtype=np.float32,
         )
         self._last: np.ndarray | None = None
+        self.bounds = (self.rest[:, :3].min(axis=0), self.rest[:, :3].max(axis=0))
+        """(low, high) [shape=(3,)]: the box of the moved vertices' positions after the last
+        call (for :class:`~app.render.damage.AgentBounds`)."""
 
     def apply(self, fap_values: np.ndarray, vertices: np.ndarray) -> bool:
         """Write the deformed rows into ``vertices`` [shape=(N, 6)] float32, in place.
@@ -61,4 +66,5 @@ class FaceDeformation:
             delta = self._last[active] @ self.table[active]
             moved = self.rest + delta.reshape(self.rest.shape)
         vertices[self.rows] = moved
+        self.bounds = (moved[:, :3].min(axis=0), moved[:, :3].max(axis=0))
         return True

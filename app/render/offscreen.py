@@ -11,6 +11,7 @@ from app.agent.model import AgentModel
 from app.agent.pose import Pose
 from app.errors import CommandError
 from app.render.camera import Camera
+from app.render.damage import PixelRect
 from app.render.renderer import Renderer
 
 
@@ -57,6 +58,8 @@ class OffscreenRenderer:
         self.renderer = Renderer(self.ctx, model)
         self._draw_target = self._framebuffer(samples)
         self._read_target = self._framebuffer(0) if samples else self._draw_target
+        # what the last frame drew over the background (all of it before the first frame)
+        self._drawn = PixelRect(0, 0, *size)
 
     def _framebuffer(self, samples: int) -> moderngl.Framebuffer:
         color = self.ctx.renderbuffer(self.size, 4, samples=samples)
@@ -69,9 +72,14 @@ class OffscreenRenderer:
         return self.read()
 
     def draw(self, pose: Pose, camera: Camera) -> None:
+        """Draw a frame; only the agent's rectangles of this frame and the last one change
+        (the framebuffer is this renderer's own, so the rest is still background)."""
         self._draw_target.use()
         self.ctx.viewport = (0, 0, *self.size)
-        self.renderer.draw(pose, camera, aspect=self.size[0] / self.size[1], flip_y=True)
+        aspect = self.size[0] / self.size[1]
+        rect = self.renderer.screen_rect(pose, camera, aspect=aspect, flip_y=True)
+        clip, self._drawn = rect.union(self._drawn), rect
+        self.renderer.draw(pose, camera, aspect=aspect, flip_y=True, clip=clip)
 
     def read(self) -> np.ndarray:
         """The last frame as RGB bytes [shape=(height, width, 3)], top row first.

@@ -21,6 +21,7 @@ from app.agent.pose import Pose
 from app.agent.skeleton import EYE_RADIUS, MAX_JOINTS
 from app.render import batches
 from app.render.camera import Camera
+from app.render.damage import AgentBounds, PixelRect
 from app.render.deform import FaceDeformation
 from synthesis.resources import ASSETS
 
@@ -56,6 +57,19 @@ def load_program(
     return ctx.program(
         vertex_shader=stage("VERTEX_SHADER"), fragment_shader=stage("FRAGMENT_SHADER")
     )
+
+
+def _copy_box(target: moderngl.Framebuffer, source: moderngl.Framebuffer, box: PixelRect) -> None:
+    """Copy colour and depth of ``box`` from ``source`` into ``target`` (moderngl copies only
+    whole framebuffers)."""
+    from OpenGL import GL
+
+    GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, source.glo)
+    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, target.glo)
+    GL.glBlitFramebuffer(
+        box.x0, box.y0, box.x1, box.y1, box.x0, box.y0, box.x1, box.y1,
+        GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST,
+    )  # fmt: skip
 
 
 def outer_eye_corner() -> tuple[float, float]:
@@ -104,6 +118,11 @@ class Renderer:
         }
         self.background = load_program(ctx, "background")
         self._deformation = FaceDeformation(model, self.draw_batches.order)
+        self._deformed = False  # vertex rows changed since the last upload
+        self._view: tuple[object, np.ndarray, bytes] = (None, np.eye(4), b"")
+        self.bounds = AgentBounds(
+            mesh.positions, mesh.joints, mesh.weights, self._deformation.vertices, MAX_JOINTS
+        )
         self._vertices = np.hstack([mesh.positions, mesh.normals]).astype("f4")[
             self.draw_batches.order
         ]
@@ -174,15 +193,41 @@ class Renderer:
         _uniform(self.background, "bottom_color").value = style.background_bottom
         _uniform(self.background, "rows").value = BACKGROUND_ROWS
 
+    def _view_projection(self, camera: Camera, aspect: float, flip_y: bool) -> np.ndarray:
+        """The camera's matrix, kept while the camera stays (numpy's small-matrix calls cost
+        a quarter millisecond a frame)."""
+        key = (camera, aspect, flip_y)
+        if self._view[0] != key:
+            view_projection = camera.view_projection(aspect)
+            if flip_y:
+                view_projection = np.diag([1.0, -1.0, 1.0, 1.0]) @ view_projection
+            self._view = (key, view_projection, view_projection.T.astype("f4").tobytes())
+        return self._view[1]
+
+    def _deform(self, pose: Pose) -> None:
+        self._deformed |= self._deformation.apply(pose.fap_values, self._vertices)
+
+    def screen_rect(
+        self, pose: Pose, camera: Camera, *, aspect: float, flip_y: bool = False
+    ) -> PixelRect:
+        """The pixels of the current viewport the agent in ``pose`` can cover."""
+        self._deform(pose)
+        return self.bounds.rect(
+            pose.matrices,
+            self._view_projection(camera, aspect, flip_y),
+            self.ctx.viewport,
+            self._deformation.bounds,
+        )
+
     def _upload_pose(self, pose: Pose, camera: Camera, aspect: float, flip_y: bool) -> None:
-        if self._deformation.apply(pose.fap_values, self._vertices):
+        self._deform(pose)
+        if self._deformed:
             self._dynamic.write(self._vertices)
+            self._deformed = False
         self._matrices[: len(pose.matrices)] = pose.matrices
         joints = self._matrices.transpose(0, 2, 1).tobytes()
-        view_projection = camera.view_projection(aspect)
-        if flip_y:
-            view_projection = np.diag([1.0, -1.0, 1.0, 1.0]) @ view_projection
-        view_projection_bytes = view_projection.T.astype("f4").tobytes()
+        self._view_projection(camera, aspect, flip_y)
+        view_projection_bytes = self._view[2]
         low, high = CROW_FEET
         crinkle = tuple(
             float(np.clip((pose.fap_values[k] - low) / (high - low), 0.0, 1.0))
@@ -194,7 +239,15 @@ class Renderer:
             _set(program, "camera_position", camera.eye)
         _set(self.programs["skin"], "crinkle", crinkle)
 
-    def draw(self, pose: Pose, camera: Camera, *, aspect: float, flip_y: bool = False) -> None:
+    def draw(
+        self,
+        pose: Pose,
+        camera: Camera,
+        *,
+        aspect: float,
+        flip_y: bool = False,
+        clip: PixelRect | None = None,
+    ) -> None:
         """Draw the background and the agent in ``pose`` into the bound framebuffer.
 
         Parameters
@@ -205,12 +258,15 @@ class Renderer:
             Width / height of the viewport.
         flip_y : bool
             Draw upside down, so that reading the framebuffer back gives the top row first.
+        clip : PixelRect, optional
+            Change only these pixels (the rest keeps what the target holds): a target that
+            kept the last frame passes the union of its and this frame's :meth:`screen_rect`.
         """
         ctx = self.ctx
         self._upload_pose(pose, camera, aspect, flip_y)
-        copied = self._copy_backdrop(flip_y)
-        if not copied:
-            ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        drawn_after = self._restore(flip_y, clip)
+        if clip is not None:
+            ctx.scissor = clip.scissor
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.front_face = "cw" if flip_y else "ccw"
         for batch in self.draw_batches.batches:
@@ -224,17 +280,39 @@ class Renderer:
             )
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
-        if not copied:
+        if drawn_after:
             # after the agent, so the depth test skips every pixel it covers
             self._draw_background(flip_y)
+        if clip is not None:
+            ctx.scissor = None
 
-    def _copy_backdrop(self, flip_y: bool) -> bool:
-        """Copy the background and a cleared depth buffer into the bound framebuffer.
+    def _restore(self, flip_y: bool, clip: PixelRect | None) -> bool:
+        """Put the background and a cleared depth buffer under ``clip`` (default: all).
 
-        A copy costs llvmpipe far less than a pass over every pixel. Multisampled targets
-        cannot receive one, and into a window's framebuffer the copy is slower than drawing
-        (measured under Xvfb): those, and unknown targets, draw the background instead.
+        Returns whether the background is still to be drawn, after the agent. A copy of a
+        prepared backdrop costs llvmpipe far less than a pass over every pixel, but a
+        multisampled target cannot receive one, and into a window's framebuffer a copy is
+        slower than drawing (measured under Xvfb). There a whole frame is cleared and the
+        background drawn after the agent; a part of one is restored by the background drawn
+        first, writing its depth (llvmpipe clears a part of a framebuffer as slowly as it
+        draws it, but the whole as a fill of memory).
         """
+        ctx = self.ctx
+        if self._copy_backdrop(flip_y, clip):
+            return False
+        if clip is None:
+            ctx.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+            return True
+        ctx.scissor = clip.scissor
+        ctx.depth_func = "1"  # always
+        self._draw_background(flip_y)
+        ctx.depth_func = "<"
+        return False
+
+    def _copy_backdrop(self, flip_y: bool, clip: PixelRect | None) -> bool:
+        """Copy the prepared background and a cleared depth buffer into the bound framebuffer
+        (only ``clip``'s pixels: llvmpipe copies a box as memory, but a scissored copy by
+        drawing it); False where the target cannot receive a copy."""
         target = self.ctx.fbo
         if target is None or target is self.ctx.screen:
             return False
@@ -248,7 +326,10 @@ class Renderer:
                 self._release_backdrops()
             backdrop = self._render_backdrop(target.size, flip_y)
             self._backdrops[key] = backdrop
-        self.ctx.copy_framebuffer(target, backdrop)
+        if clip is None:
+            self.ctx.copy_framebuffer(target, backdrop)
+        elif not clip.empty:
+            _copy_box(target, backdrop, clip)
         target.use()
         self.ctx.viewport = viewport
         return True

@@ -28,6 +28,7 @@ import numpy as np
 from app.agent.pose import Pose
 from app.errors import CommandError
 from app.render.camera import Camera
+from app.render.damage import PixelRect
 from app.render.renderer import BACKGROUND_ROWS, Renderer, load_program
 
 LEVELS: tuple[float, ...] = (1.0, 0.85, 0.7)
@@ -267,6 +268,16 @@ class ScaledScene:
         left = min(max(left, 0), width - wide)
         return left, left + wide
 
+    def reach(self, pose: Pose, camera: Camera, size: tuple[int, int], scale: float) -> PixelRect:
+        """The window's pixels a frame of ``pose`` at ``scale`` changes: the agent's rectangle
+        drawn straight into the window, or the columns of the upscaled picture."""
+        width, height = size
+        if scale < 1.0 or not self.direct_at_full:
+            left, right = self.columns(camera, size) if scale < 1.0 else (0, width)
+            return PixelRect(left, 0, right, height)
+        self.ctx.viewport = (0, 0, width, height)
+        return self.renderer.screen_rect(pose, camera, aspect=width / max(height, 1))
+
     def draw(
         self,
         pose: Pose,
@@ -275,9 +286,10 @@ class ScaledScene:
         scale: float,
         *,
         output: moderngl.Framebuffer | None = None,
+        clip: PixelRect | None = None,
     ) -> None:
         """Draw ``pose`` at ``scale`` into ``output`` (default: the window's framebuffer) of
-        ``size``."""
+        ``size``; with ``clip`` only its pixels change (it must hold :meth:`reach`'s)."""
         ctx = self.ctx
         output = output if output is not None else ctx.screen
         width, height = size
@@ -285,7 +297,7 @@ class ScaledScene:
         if scale >= 1.0 and self.direct_at_full:
             output.use()
             ctx.viewport = (0, 0, width, height)
-            self.renderer.draw(pose, camera, aspect=aspect)
+            self.renderer.draw(pose, camera, aspect=aspect, clip=clip)
             return
         left, right = self.columns(camera, size) if scale < 1.0 else (0, width)
         inner = internal_size((right - left, height), scale)
@@ -298,6 +310,8 @@ class ScaledScene:
         )  # fmt: skip
         self.renderer.draw(pose, cropped, aspect=aspect)
         output.use()
+        if clip is not None:
+            ctx.scissor = clip.scissor
         ctx.disable(moderngl.DEPTH_TEST)
         ctx.viewport = (left, 0, right - left, height)
         picture.use(location=0)
@@ -308,6 +322,7 @@ class ScaledScene:
                 ctx.viewport = (start, 0, stop - start, height)
                 self._background_vao.render(moderngl.TRIANGLE_STRIP, vertices=strip)
         ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
 
     def _picture(self, size: tuple[int, int]) -> tuple[moderngl.Framebuffer, moderngl.Texture]:
         """The offscreen picture of ``size``, made once (a resized window drops the old ones)."""

@@ -3,6 +3,10 @@
 The main loop is short: ask the injected clock for the time, pick the pose, draw, swap. The
 agent is drawn at the internal resolution its :class:`~app.render.scaled.ScaleController` picks
 from the frame times on that clock (or at a fixed ``render_scale``) and upscaled to the window.
+Where the display can show a part of the back buffer (:mod:`app.render.present`), a frame
+redraws and shows only :attr:`Window.damage`: the agent's rectangles of this frame and the last
+(:mod:`app.render.damage`), or the whole window after a resize, an expose or
+:meth:`Window.redraw_all`.
 """
 
 from __future__ import annotations
@@ -18,6 +22,8 @@ from app.agent.pose import Pose, PoseTrack
 from app.errors import CommandError
 from app.render.camera import Camera
 from app.render.clock import Clock
+from app.render.damage import PixelRect
+from app.render.present import SubBufferCopy
 from app.render.renderer import Renderer
 from app.render.scaled import ScaleController, ScaledScene
 
@@ -60,7 +66,15 @@ class Window:
         glfw.make_context_current(self.handle)
         glfw.swap_interval(1 if options.vsync else 0)
         glfw.set_key_callback(self.handle, self._on_key)
+        glfw.set_window_refresh_callback(self.handle, lambda _window: self.redraw_all())
         self.ctx = moderngl.create_context()
+        self.partial = SubBufferCopy.find(self.handle, vsync=options.vsync)
+        """Shows a rectangle of the back buffer, keeping it (None: frames are whole, swapped)."""
+        self.damage = PixelRect(0, 0, width, height)
+        """What this frame redraws and shows."""
+        self._whole = True  # the next frame must be whole
+        self._reached = PixelRect(0, 0, 0, 0)  # the agent's rectangle in the last frame
+        self._size = (width, height)
         self.renderer = Renderer(self.ctx, model)
         self.scene = ScaledScene(self.ctx, self.renderer)
         fixed = options.render_scale
@@ -89,15 +103,33 @@ class Window:
     def draw(self, track: PoseTrack, seconds: float, camera: Camera) -> None:
         self.draw_pose(track.at(seconds), camera, seconds)
 
+    def redraw_all(self) -> None:
+        """Draw and show the whole of the next frame (what is drawn over the agent changed)."""
+        self._whole = True
+
     def draw_pose(self, pose: Pose, camera: Camera, now: float) -> None:
         """Draw the agent in ``pose`` filling the window; ``now`` (the loop's clock, s) times
-        the frames for the scale controller."""
-        self.scene.draw(pose, camera, self.framebuffer_size, self.scale.update(now))
+        the frames for the scale controller. Sets :attr:`damage`, where anything drawn over
+        the agent must be drawn again."""
+        size, scale = self.framebuffer_size, self.scale.update(now)
+        whole = PixelRect(0, 0, *size)
+        if size != self._size or self.partial is None:
+            self._whole, self._size = True, size
+        reached = self.scene.reach(pose, camera, size, scale)
+        self.damage = whole if self._whole else reached.union(self._reached)
+        self._reached = reached
+        clip = None if self.damage == whole else self.damage
+        self.scene.draw(pose, camera, size, scale, clip=clip)
 
     def swap(self) -> None:
+        """Show the frame: the damage where the display can, else a swap."""
         import glfw
 
-        glfw.swap_buffers(self.handle)
+        if self.partial is not None:
+            self.partial(self.damage)
+        else:
+            glfw.swap_buffers(self.handle)
+        self._whole = False
         glfw.poll_events()
 
     def screenshot(self) -> np.ndarray:
