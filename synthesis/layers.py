@@ -138,10 +138,13 @@ def activation(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     return envelope(request, times) * (0.75 + 0.25 * _loudness(request, times, width=15))
 
 
-def duchenne_face(request: LaughRequest, times: np.ndarray) -> np.ndarray:
+def duchenne_face(
+    request: LaughRequest, times: np.ndarray, on: np.ndarray | None = None
+) -> np.ndarray:
     """Corners, upper lip, cheeks, eyelids and frown of the laughing face
-    [shape=(T, len(DUCHENNE_CHANNELS))]."""
-    on = activation(request, times)
+    [shape=(T, len(DUCHENNE_CHANNELS))], given the laugh's :func:`activation` ``on`` at
+    ``times`` if it is at hand."""
+    on = activation(request, times) if on is None else on
     a = on * request.intensity
     strong = max(0.0, request.intensity - FROWN_FROM) / (1.0 - FROWN_FROM)
     a_strong = on * strong

@@ -148,7 +148,7 @@ class LaughStream:
         self._head_lift = laughing[:, LAUGHING_BODY_CHANNELS.index("head_pitch")]
         values = [lips, duchenne_mouth(lips, activation_, self.request.intensity)]
         values += [np.zeros((self.n_frames, len(names))) for names in layers[2:4]]
-        values += [duchenne_face(self.request, self.times), laughing]
+        values += [duchenne_face(self.request, self.times, activation_), laughing]
         if idle:
             motion = IdleMotion(options.seed, amplitude=IDLE_AMPLITUDE)
             layers.append(motion.channels)

@@ -77,7 +77,7 @@ def _inhalations(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     return _bump(times, 0.0, length) + _bump(times, request.duration - length, length)
 
 
-def _sway(request: LaughRequest, times: np.ndarray) -> np.ndarray:
+def _sway(request: LaughRequest, times: np.ndarray, on: np.ndarray) -> np.ndarray:
     """The slow part of the head's lift [shape=(T,)]: back at the onset of a strong laugh,
     easing off over the bout (the tilt of a laugh's first burst), forward at the end."""
     duration = max(request.duration, 1e-6)
@@ -86,14 +86,23 @@ def _sway(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     ease = np.exp(-np.maximum(times - TILT_RISE_S, 0.0) / max(0.4 * duration, 0.4))
     tilt = HEAD_ONSET_TILT * _strength(request.intensity) * rise * rise * (3 - 2 * rise) * ease
     bow = HEAD_BOW * request.intensity * progress**3
-    return envelope(request, times) * (bow - tilt)
+    return on * (bow - tilt)
 
 
 def head_lift(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     """Head pitch (rad, negative = back) added to the synthesized head [shape=(T,)]."""
-    bob = HEAD_CALL_BOB * request.intensity * call_pulses(request, times)
-    bob *= envelope(request, times)
-    return _sway(request, times) - bob - INHALE_HEAD * _inhalations(request, times)
+    parts = (envelope(request, times), call_pulses(request, times), _inhalations(request, times))
+    return _head_lift(request, times, parts)
+
+
+def _head_lift(
+    request: LaughRequest, times: np.ndarray, parts: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> np.ndarray:
+    """:func:`head_lift` from the laugh's envelope, call pulses and inhalations."""
+    on, pulses, inhale = parts
+    bob = HEAD_CALL_BOB * request.intensity * pulses
+    bob *= on
+    return _sway(request, times, on) - bob - INHALE_HEAD * inhale
 
 
 def laughing_body(request: LaughRequest, times: np.ndarray) -> np.ndarray:
@@ -106,10 +115,11 @@ def laughing_body(request: LaughRequest, times: np.ndarray) -> np.ndarray:
     """
     on = envelope(request, times)
     inhale = _inhalations(request, times)
+    pulses = call_pulses(request, times)
     torso = -INHALE_LIFT * inhale
-    shoulders = SHOULDER_SHAKE * request.intensity * on * call_pulses(request, times)
+    shoulders = SHOULDER_SHAKE * request.intensity * on * pulses
     shoulders = shoulders + INHALE_SHOULDERS * inhale
-    columns = [head_lift(request, times)]
+    columns = [_head_lift(request, times, (on, pulses, inhale))]
     columns += [weight * torso for weight in TORSO_WEIGHTS.values()]
     columns.append(-torso)
     columns += [weight * shoulders for weight in CLAVICLE_WEIGHTS.values()]
