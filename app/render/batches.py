@@ -108,6 +108,15 @@ def aux(mesh: Mesh) -> np.ndarray:
     return result
 
 
+def skinning(mesh: Mesh) -> tuple[np.ndarray, np.ndarray, int]:
+    """Each vertex's joints and weights [shape=(N, 4)], its heaviest first, and how many
+    slots any vertex fills (the vertex shader fetches no more joints than that)."""
+    slots = np.argsort(-mesh.weights, axis=1, kind="stable")
+    joints = np.take_along_axis(mesh.joints, slots, axis=1)
+    weights = np.take_along_axis(mesh.weights, slots, axis=1)
+    return joints, weights, int((weights > 0).sum(axis=1).max())
+
+
 def _part_of_triangle(mesh: Mesh) -> np.ndarray:
     names = list(mesh.parts)
     starts = np.array([mesh.parts[name][0] for name in names])

@@ -59,6 +59,13 @@ def load_program(
     )
 
 
+def _defines(pass_: batches.Pass, cull: bool, joints: int) -> tuple[str, ...]:
+    """The ``agent.glsl`` variant of a batch: its pass, whether it is seen from both sides,
+    and four joints a vertex where some vertex has four."""
+    sides = () if cull else ("TWO_SIDED",)
+    return (f"{pass_.upper()}_PASS", *sides, *(("FOUR_JOINTS",) if joints > 3 else ()))
+
+
 def _copy_box(target: moderngl.Framebuffer, source: moderngl.Framebuffer, box: PixelRect) -> None:
     """Copy colour and depth of ``box`` from ``source`` into ``target`` (moderngl copies only
     whole framebuffers)."""
@@ -113,8 +120,12 @@ class Renderer:
         head = mesh.part("head")
         inner[head] = mesh.aux[head, 0] > 0
         self.draw_batches = batches.draw_batches(mesh, inner)
+        self._joints, self._weights, slots = batches.skinning(mesh)
         self.programs = {
-            name: load_program(ctx, "agent", (f"{name.upper()}_PASS",)) for name in batches.PASSES
+            (batch.pass_, batch.cull): load_program(
+                ctx, "agent", _defines(batch.pass_, batch.cull, slots)
+            )
+            for batch in self.draw_batches.batches
         }
         self.background = load_program(ctx, "background")
         self._deformation = FaceDeformation(model, self.draw_batches.order)
@@ -142,8 +153,8 @@ class Renderer:
             [
                 mesh.colors,
                 batches.aux(mesh),
-                mesh.joints.astype(float),
-                mesh.weights,
+                self._joints.astype(float),
+                self._weights,
                 batches.shading(mesh),
                 mesh.occlusion[:, None],
             ]
@@ -237,7 +248,9 @@ class Renderer:
             _uniform(program, "view_projection").write(view_projection_bytes)
             _uniform(program, "joint_matrices").write(joints)
             _set(program, "camera_position", camera.eye)
-        _set(self.programs["skin"], "crinkle", crinkle)
+        for (pass_, _), program in self.programs.items():
+            if pass_ == "skin":
+                _uniform(program, "crinkle").value = crinkle
 
     def draw(
         self,
@@ -274,8 +287,7 @@ class Renderer:
                 ctx.enable(moderngl.CULL_FACE)
             else:
                 ctx.disable(moderngl.CULL_FACE)
-            _set(self.programs[batch.pass_], "two_sided", not batch.cull)
-            self._vaos[batch.pass_].render(
+            self._vaos[batch.pass_, batch.cull].render(
                 moderngl.TRIANGLES, vertices=batch.count, first=batch.first
             )
         ctx.disable(moderngl.CULL_FACE)

@@ -4,7 +4,10 @@
 // vertices are gentle enough that interpolating encoded colours shows no difference).
 //
 // The renderer compiles this program once per pass, with one of SKIN_PASS (the head's skin
-// and lips), EYE_PASS (the eyeballs) or PLAIN_PASS (everything else) defined. llvmpipe runs
+// and lips), EYE_PASS (the eyeballs) or PLAIN_PASS (everything else) defined, and TWO_SIDED
+// for batches seen from both sides (not culled): a culled batch neither lights nor
+// interpolates a back side. FOUR_JOINTS skins with four joints a vertex, not three (no vertex
+// of the agents has four). llvmpipe runs
 // both sides of a branch, so each pass carries only the work its pixels need: lighting is
 // evaluated per vertex (the mesh is dense where light changes); only the eyes (iris,
 // catchlight) are lit per pixel, and the lips' vermilion border is drawn per pixel.
@@ -54,7 +57,11 @@ in float in_occlusion;
 
 uniform mat4 view_projection;
 uniform mat4 joint_matrices[MAX_JOINTS];
-uniform bool two_sided;
+#if defined TWO_SIDED
+const bool two_sided = true;
+#else
+const bool two_sided = false;
+#endif
 
 #if defined EYE_PASS
 out vec3 v_aux;
@@ -76,7 +83,9 @@ uniform vec2 canthus;
 #else
 // lit colour of the outer side and, for open shells, of the inner side
 out vec3 v_color;
+#if defined TWO_SIDED
 out vec3 v_back;
+#endif
 #endif
 
 // Diffuse light and specular shine (linear) of a surface point with normal n, view v.
@@ -114,10 +123,14 @@ vec3 shine(vec3 n, vec3 v, float shininess) {
 }
 
 void main() {
+    // joints are fetched per vertex (a gather on llvmpipe): no more than the mesh needs
     mat4 skin = in_weights.x * joint_matrices[int(in_joints.x)]
         + in_weights.y * joint_matrices[int(in_joints.y)]
         + in_weights.z * joint_matrices[int(in_joints.z)]
-        + in_weights.w * joint_matrices[int(in_joints.w)];
+#if defined FOUR_JOINTS
+        + in_weights.w * joint_matrices[int(in_joints.w)]
+#endif
+        ;
     vec4 world = skin * vec4(in_position, 1.0);
     vec3 n = normalize(mat3(skin) * in_normal);
     gl_Position = view_projection * world;
@@ -139,11 +152,11 @@ void main() {
     v_crow = crow_feet(in_position);
 #else
     v_color = encode(in_color * diffuse(n, v) + in_shading.z * shine(n, v, in_shading.y));
+#if defined TWO_SIDED
     // the fragment picks the side by the triangle's facing, so silhouettes never flip; the
     // inside of the hair is in its own shadow
-    v_back = two_sided
-        ? encode(0.45 * in_color * diffuse(-n, v) + in_shading.z * shine(-n, v, in_shading.y))
-        : v_color;
+    v_back = encode(0.45 * in_color * diffuse(-n, v) + in_shading.z * shine(-n, v, in_shading.y));
+#endif
 #endif
 #endif
 }
@@ -161,7 +174,9 @@ centroid in vec3 v_aux;
 in vec2 v_crow;
 #else
 in vec3 v_color;
+#if defined TWO_SIDED
 in vec3 v_back;
+#endif
 #endif
 
 uniform vec3 iris_color;
@@ -214,7 +229,11 @@ void main() {
 
 #else
 void main() {
+#if defined TWO_SIDED
     fragment = vec4(gl_FrontFacing ? v_color : v_back, 1.0);
+#else
+    fragment = vec4(v_color, 1.0);
+#endif
 }
 #endif
 

@@ -63,3 +63,16 @@ def test_culled_parts_are_wound_outwards(model: AgentModel) -> None:
         outward = np.einsum("ij,ij->i", normal, (a + b + c) / 3 - mesh.positions[part].mean(axis=0))
         area = np.linalg.norm(normal, axis=1)
         assert area[outward > 0].sum() > 0.98 * area.sum(), name
+
+
+def test_skinning_puts_the_heaviest_joints_first(
+    model: AgentModel, rng: np.random.Generator
+) -> None:
+    mesh = model.mesh
+    joints, weights, slots = batches.skinning(mesh)
+    assert slots == 3  # the vertex shader fetches three joints a vertex, not four
+    assert (np.diff(weights, axis=1) <= 0).all()
+    matrices = rng.normal(size=(int(mesh.joints.max()) + 1, 4, 4))
+    before = np.einsum("nk,nkab->nab", mesh.weights, matrices[mesh.joints])
+    after = np.einsum("nk,nkab->nab", weights[:, :slots], matrices[joints[:, :slots]])
+    np.testing.assert_allclose(after, before, atol=1e-12)
