@@ -38,7 +38,7 @@ from synthesis.errors import SynthesisError
 from synthesis.faps import LIP_JAW_CHANNELS, body_channels
 from synthesis.headbrow.library import HEAD_BROW_CHANNELS
 from synthesis.headbrow.online import OnlineSelection
-from synthesis.headbrow.synthesize import DEFAULT_SMOOTHING_S, sample_selection
+from synthesis.headbrow.synthesize import DEFAULT_SMOOTHING_S, HeadBrowSampler
 from synthesis.idle import IdleMotion
 from synthesis.layers import (
     DUCHENNE_CHANNELS,
@@ -134,6 +134,7 @@ class LaughStream:
         if selection == "greedy":
             # Greedy choices need only the past: make them all now (microseconds each).
             self.selection.decide_all()
+        self._sampler = HeadBrowSampler(model.headbrow, self.request)
         self._head_brow = np.empty((self.n_frames, len(HEAD_BROW_CHANNELS)))
         self._head_brow_ready = 0
         self._pitch = HEAD_BROW_CHANNELS.index("head_pitch")
@@ -162,7 +163,8 @@ class LaughStream:
         """Rows of :attr:`_rows` complete (head/brows and body added)."""
         self._next = 0
         if selection == "greedy":  # every choice made: nothing of the laugh waits on its playing
-            self._complete(self.n_frames)
+            self._sample(self.n_frames)
+            self._add_head_brow_and_body()
 
     @property
     def layout(self) -> ChannelLayout:
@@ -190,17 +192,30 @@ class LaughStream:
         if stop == first:
             return np.zeros((0, len(self.names)))
         self._next = stop
-        if self._ready < stop:
-            self._complete(stop)
-        elif self._ready < self.n_frames:  # the forward pass runs ahead while frames wait
+        if self._ready < stop:  # rows needed now: choose, sample and complete them
+            self._sample_head_brow(stop - 1)
+            self._add_head_brow_and_body()
+        else:
             for _ in range(stop - first):
-                self.selection.advance()
+                self._work_ahead()
         return self._rows[first:stop].copy()
 
-    def _complete(self, stop: int) -> None:
-        """Complete rows up to ``stop`` at least: every head/brow frame whose segments are
-        final is sampled, and its head/brow values and the body following them are added."""
-        self._sample_head_brow(stop - 1)
+    def _work_ahead(self) -> None:
+        """One bounded piece of work ahead of need, as much as a live frame allows: sample the
+        head/brow frames that have become final, else add them and the body they drive to
+        their rows, else a share of the forward pass."""
+        if self._ready == self.n_frames:
+            return
+        final = self._final_frames()
+        if final > self._head_brow_ready:
+            self._sample(final)
+        elif self._head_brow_ready > self._ready:
+            self._add_head_brow_and_body()
+        else:
+            self.selection.advance()
+
+    def _add_head_brow_and_body(self) -> None:
+        """Add the sampled head/brow frames and the body following them to their rows."""
         rows = slice(self._ready, self._head_brow_ready)
         head_brow = self._head_brow[rows]
         shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
@@ -222,25 +237,27 @@ class LaughStream:
 
     def _sample_head_brow(self, i: int) -> None:
         """Sample the head/brow frames up to ``i`` and every later one already final,
-        choosing segments only as far as needed.
-
-        A frame at t is final once every phoneme starting before t + smoothing_s / 2 has its
-        segment: later joins cannot reach it.
-        """
-        selection, bounds = self.selection, self.request.boundaries
-        half = DEFAULT_SMOOTHING_S / 2.0
+        choosing segments only as far as needed."""
         while self._head_brow_ready <= i:
-            decided = selection.n_decided
-            safe = np.inf if decided == len(bounds) - 1 else bounds[decided] - half
-            if self.times[i] >= safe:
-                selection.index(decided)
+            final = self._final_frames()
+            if final <= i:
+                self.selection.index(self.selection.n_decided)
                 continue
-            stop = int(np.searchsorted(self.times, safe, side="left"))
-            frames = slice(self._head_brow_ready, stop)
-            self._head_brow[frames] = sample_selection(
-                self.model.headbrow, self.request, selection.indices(), self.times[frames]
-            )
-            self._head_brow_ready = stop
+            self._sample(final)
+
+    def _final_frames(self) -> int:
+        """How many frames are final: a frame at t is once every phoneme starting before
+        t + smoothing_s / 2 has its segment (later joins cannot reach it)."""
+        decided, bounds = self.selection.n_decided, self.request.boundaries
+        if decided == len(bounds) - 1:
+            return self.n_frames
+        safe = bounds[decided] - DEFAULT_SMOOTHING_S / 2.0
+        return int(np.searchsorted(self.times, safe, side="left"))
+
+    def _sample(self, stop: int) -> None:
+        frames = slice(self._head_brow_ready, stop)
+        self._head_brow[frames] = self._sampler.sample(self.selection.indices(), self.times[frames])
+        self._head_brow_ready = stop
 
 
 @functools.cache

@@ -48,19 +48,10 @@ def _column(joint: str, axis: str) -> int:
     return BODY_JOINTS.index(joint) * len(AXES) + AXES.index(axis)
 
 
-class _Follower:
-    """One PD controller: its discrete transition and its state (plain floats)."""
-
-    __slots__ = ("coefficients", "position", "velocity")
-
-    def __init__(self, kp: float, kd: float, fps: float, start: float = 0.0) -> None:
-        transition, gain = discretise(kp, kd, fps)
-        self.coefficients = np.array(
-            [transition[0, 0], transition[0, 1], transition[1, 0], transition[1, 1], *gain[:2]],
-            dtype=np.float64,
-        )
-        """``a11, a12, a21, a22, b1, b2`` of ``x ← A x + b · target``."""
-        self.position, self.velocity = start, 0.0
+def _pd_row(kp: float, kd: float, fps: float) -> list[float]:
+    """One PD controller's row of the state :func:`follow_loop` takes, at rest at 0."""
+    transition, gain = discretise(kp, kd, fps)
+    return [*transition.ravel().tolist(), *gain[:2].tolist(), 0.0, 0.0]
 
 
 def follow_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
@@ -142,8 +133,8 @@ class BodyController:
     the live and the offline motion are the same computation.
     """
 
-    __slots__ = ("_block", "_block_start", "_frame", "_generators", "_previous", "_shoulder",
-                 "_torso", "fps", "gains")  # fmt: skip
+    __slots__ = ("_block", "_block_start", "_frame", "_generators", "_previous", "_shares",
+                 "_state", "fps", "gains")  # fmt: skip
 
     def __init__(
         self, *, fps: float, gains: PDGains = DEFAULT_GAINS, seed: int = 0, frames: int = 0
@@ -151,8 +142,14 @@ class BodyController:
         self.fps = check_fps(fps)
         self.gains = gains
         self._generators = [PerlinNoise1D((seed, axis)) for axis in range(len(AXES))]
-        self._torso = _Follower(gains.torso_kp, gains.torso_kd, self.fps)
-        self._shoulder = _Follower(gains.shoulder_kp, gains.shoulder_kd, self.fps)
+        self._state = np.array(
+            [
+                _pd_row(gains.torso_kp, gains.torso_kd, self.fps),
+                _pd_row(gains.shoulder_kp, gains.shoulder_kd, self.fps),
+            ]
+        )
+        """Torso then shoulder controller: transition, input gain, position, velocity."""
+        self._shares = (float(gains.torso_share), float(gains.shoulder_gain))
         self._previous: float | None = None
         self._frame = 0
         self._block = np.zeros((0, len(AXES)))
@@ -186,21 +183,12 @@ class BodyController:
             )
         gains = self.gains
         if self._previous is None:
-            self._torso.position = gains.torso_share * float(head[0])
+            self._state[0, 6] = self._shares[0] * float(head[0])
             self._previous = float(head[0])
         torso, shoulder = np.empty(head.size), np.empty(head.size)
-        state = np.array(
-            [
-                [*follower.coefficients, follower.position, follower.velocity]
-                for follower in (self._torso, self._shoulder)
-            ]
-        )
-        shares = (float(gains.torso_share), float(gains.shoulder_gain))
         self._previous = compiled(follow_loop)(
-            head, self._previous, float(self.fps), shares, torso, shoulder, state
+            head, self._previous, float(self.fps), self._shares, torso, shoulder, self._state
         )
-        for follower, row in zip((self._torso, self._shoulder), state, strict=True):
-            follower.position, follower.velocity = float(row[6]), float(row[7])
         noise = self._noise_rows(head.size)
         return _assemble(torso, shoulder, noise, gains)
 

@@ -23,12 +23,12 @@ from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.select import DEFAULT_GAMMA, greedy_choice, weighted_duration_costs
 from synthesis.model import LaughRequest
 
-ADVANCE_PAIRS: Final[int] = 12_000
+ADVANCE_PAIRS: Final[int] = 8000
 """Pairs of the forward pass that one :meth:`OnlineSelection.advance` looks at (over one or
-several steps): a live stream's frame does a bounded share (about 50 µs here) of even the
+several steps): a live stream's frame does a bounded share (about 30 µs here) of even the
 largest steps (silence → silence: about 52,000 pairs on the default library), and the pass
-still runs ahead of the laugh (about 9,700 pairs a step on average, 3.5 frames a phoneme at
-25 fps)."""
+still runs ahead of the laugh (about 9,700 pairs a step on average, 3.6 frames a phoneme at
+25 fps: about 2,700 pairs a frame needed)."""
 
 
 class OnlineSelection:
@@ -117,11 +117,17 @@ class OnlineSelection:
         """Do a bounded share of work ahead of need: about :data:`ADVANCE_PAIRS` pairs of the
         forward pass, over one or several steps (a live stream calls this once per frame, so
         the forward pass is spread over the laugh instead of run in bursts)."""
+        if self.method != "viterbi" or len(self._decided) == len(self._views):
+            return
+        if len(self._back) + 1 == len(self._views):  # the pass is complete: commit the rest
+            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+            return
         budget = ADVANCE_PAIRS
-        while self.method == "viterbi" and len(self._back) + 1 < len(self._views) and budget > 0:
+        while len(self._back) + 1 < len(self._views) and budget > 0:
             looked, complete = self._forward(pairs=budget)
             budget -= looked
             if complete:
+                self._update_root()
                 self._commit_merged()
 
     def _decide_more(self) -> None:
@@ -130,9 +136,10 @@ class OnlineSelection:
             return
         if len(self._back) + 1 == len(self._views):  # the forward pass is complete
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
-            return
-        self._forward()
-        self._commit_merged()
+        else:
+            self._forward()
+            self._update_root()
+            self._commit_merged()
 
     def _greedy_next(self) -> int:
         k = len(self._decided)
@@ -168,25 +175,31 @@ class OnlineSelection:
         self.forward_steps += 1
         return True
 
-    def _commit_merged(self) -> None:
-        """Commit the steps where every survivor path of the newest step has merged.
-
-        Each newest candidate's ancestor at the first undecided phoneme is carried forward one
-        gather per step; once they are all one candidate, that phoneme is merged, and the
-        survivors are traced back from the newest step to find the latest merged one.
-        """
+    def _update_root(self) -> None:
+        """After a completed step, carry each newest candidate's ancestor at the first
+        undecided phoneme forward (one gather), or trace it anew."""
         newest, first = len(self._back), len(self._decided)
         if self._root is None or first == newest:
             self._root = self._trace(first)
         else:
             self._root = self._root[self._back[-1]]
-        if self._root.min() != self._root.max():
+
+    def _merged(self) -> bool:
+        """Whether every survivor path of the newest step runs through one candidate of the
+        first undecided phoneme: then no later phoneme can change its choice."""
+        return self._root is not None and bool(self._root.min() == self._root.max())
+
+    def _commit_merged(self) -> None:
+        """Commit every phoneme up to the latest step where the survivor paths of the newest
+        step have merged (the survivors traced back from the newest step), if any."""
+        if not self._merged():
             return
-        survivors, step = np.arange(self._cost.size), newest
+        survivors, step = np.arange(self._cost.size), len(self._back)
         while survivors.size > 1:
             survivors = np.unique(self._back[step - 1][survivors])
             step -= 1
         self._backtrack(int(survivors[0]), step)
+        newest = len(self._back)
         self._root = None if len(self._decided) > newest else self._trace(len(self._decided))
 
     def _trace(self, step: int) -> np.ndarray:

@@ -33,7 +33,7 @@ from synthesis.compiled import compiled
 from synthesis.errors import SynthesisError
 from synthesis.faps import channel_unit
 from synthesis.headbrow.library import HEAD_BROW_CHANNELS, SegmentLibrary
-from synthesis.headbrow.sampling import smooth_loop, stretch_loop
+from synthesis.headbrow.sampling import segment_loop, smooth_loop, stretch_loop
 from synthesis.headbrow.select import DEFAULT_GAMMA, Method, Selection, select_segments
 from synthesis.model import LaughRequest, Track, check_fps
 
@@ -124,38 +124,74 @@ def sample_selection(
     A value at t depends only on the segments of the phonemes within ``smoothing_s / 2`` of
     t, so a live stream can sample frames as soon as those segments are chosen.
     """
-    _, window = _checked_options(1.0, smoothing_s)
-    if indices.size != len(request.phonemes):
-        raise SynthesisError(
-            f"selection has {indices.size} segments for {len(request.phonemes)} phonemes"
-        )
-    if indices.size and (indices.min() < 0 or indices.max() >= library.n_segments):
-        raise SynthesisError(f"selection refers to segments outside the library ({indices})")
-    gains, shifts = _intensity_transform(
-        library, indices, request.intensity, enabled=apply_intensity
+    sampler = HeadBrowSampler(
+        library, request, smoothing_s=smoothing_s, apply_intensity=apply_intensity
     )
-    bounds = request.boundaries
-    durations = np.diff(bounds)
-    start = library.offsets[indices]
-    length = library.offsets[indices + 1] - start
-    segments = (start, length, passes(durations, library.durations[indices]))
-    values = np.empty((times.size, len(HEAD_BROW_CHANNELS)))
-    times = np.asarray(times, dtype=np.float64)
-    phoneme = _phoneme_of(bounds, times)
-    scale = (gains, shifts)
-    compiled(stretch_loop)(
-        library.frames, segments, bounds, durations, scale, times, phoneme, values
-    )
-    if window > 0 and indices.size > 1:
-        first = library.frames[start] * gains[:, None] + shifts
-        last = library.frames[start + length - 1] * gains[:, None] + shifts
-        joins, half = bounds[1:-1], window / 2.0
-        span = (
-            np.searchsorted(times, joins - half, side="right"),
-            np.searchsorted(times, joins + half, side="left"),
+    return sampler.sample(indices, times)
+
+
+class HeadBrowSampler:
+    """:func:`sample_selection` for one request, prepared once: a live stream samples a block
+    of frames each time segments become final, with a few compiled loops a block."""
+
+    def __init__(
+        self,
+        library: SegmentLibrary,
+        request: LaughRequest,
+        *,
+        smoothing_s: float = DEFAULT_SMOOTHING_S,
+        apply_intensity: bool = True,
+    ) -> None:
+        _, self._window = _checked_options(1.0, smoothing_s)
+        self._library = library
+        self._arrays = (
+            library.frames,
+            library.offsets,
+            library.durations,
+            library.intensities,
+            library.intensity_slope,
         )
-        compiled(smooth_loop)(values, first[1:] - last[:-1], joins, times, span, half)
-    return values
+        self._bounds = request.boundaries
+        self._durations = np.diff(self._bounds)
+        self._joins = self._bounds[1:-1]
+        half = self._window / 2.0
+        self._reach = (self._joins - half, self._joins + half)
+        lowest, highest = INTENSITY_GAIN_RANGE
+        self._intensity = (request.intensity, INTENSITY_OFFSET, lowest, highest, apply_intensity)
+        k, channels = self._durations.size, len(HEAD_BROW_CHANNELS)
+        self._segments = tuple(np.empty(k, dtype=np.int64) for _ in range(3))
+        self._scale = (np.empty(k), np.empty((k, channels)))
+        self._jumps = np.empty((max(k - 1, 0), channels))
+
+    def sample(self, indices: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """Head/brow values at sorted ``times`` [shape=(T, 11)] for segment ``indices``."""
+        indices = np.asarray(indices, dtype=np.int64)
+        if indices.size != self._durations.size:
+            raise SynthesisError(
+                f"selection has {indices.size} segments for {self._durations.size} phonemes"
+            )
+        if indices.size and (indices.min() < 0 or indices.max() >= self._library.n_segments):
+            raise SynthesisError(f"selection refers to segments outside the library ({indices})")
+        compiled(segment_loop)(
+            self._arrays, indices, self._durations, self._intensity, MAX_STRETCH,
+            self._segments, self._scale, self._jumps,
+        )  # fmt: skip
+        times = np.asarray(times, dtype=np.float64)
+        values = np.empty((times.size, len(HEAD_BROW_CHANNELS)))
+        phoneme = _phoneme_of(self._bounds, times)
+        compiled(stretch_loop)(
+            self._arrays[0], self._segments, self._bounds, self._durations, self._scale,
+            times, phoneme, values,
+        )  # fmt: skip
+        if self._window > 0 and indices.size > 1:
+            low, high = self._reach
+            span = (
+                np.searchsorted(times, low, side="right"),
+                np.searchsorted(times, high, side="left"),
+            )
+            half = self._window / 2.0
+            compiled(smooth_loop)(values, self._jumps, self._joins, times, span, half)
+        return values
 
 
 def _checked_options(fps: float, smoothing_s: float) -> tuple[float, float]:
@@ -175,15 +211,3 @@ def passes(phoneme_duration: np.ndarray, segment_duration: np.ndarray) -> np.nda
     ratio = np.asarray(phoneme_duration) / np.asarray(segment_duration)
     count = np.maximum(1, np.ceil(ratio / MAX_STRETCH - 1e-12)).astype(np.int64)
     return np.where(count % 2 == 0, count + 1, count)
-
-
-def _intensity_transform(
-    library: SegmentLibrary, indices: np.ndarray, intensity: float, *, enabled: bool
-) -> tuple[np.ndarray, np.ndarray]:
-    """Per chosen segment, the gain [shape=(K,)] and shift [shape=(K, 11)] for ``intensity``."""
-    if not enabled:
-        return np.ones(indices.size), np.zeros((indices.size, len(HEAD_BROW_CHANNELS)))
-    source = library.intensities[indices]
-    ratio = (INTENSITY_OFFSET + intensity) / (INTENSITY_OFFSET + source)
-    shifts = np.outer(intensity - source, library.intensity_slope)
-    return np.clip(ratio, *INTENSITY_GAIN_RANGE), shifts
