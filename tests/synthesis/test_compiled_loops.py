@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.signal import filtfilt
 
 import synthesis.body.controller as controller_module
 import synthesis.headbrow.synthesize as synthesize_module
+import synthesis.lipjaw.smoothing as smoothing_module
 from synthesis import SynthesisError
 from synthesis.body import BodyController
 from synthesis.body.gains import DEFAULT_GAINS, discretise
@@ -22,6 +24,7 @@ from synthesis.headbrow import select_segments
 from synthesis.headbrow.library import SegmentLibrary
 from synthesis.headbrow.synthesize import passes, sample_selection
 from synthesis.layers import ChannelLayout
+from synthesis.lipjaw.smoothing import critically_damped
 from synthesis.model import LaughRequest
 
 
@@ -176,3 +179,21 @@ def test_request_boundaries_are_kept_and_cannot_be_changed() -> None:
     assert request.duration == sum(p.duration for p in request.phonemes)
     with pytest.raises(ValueError, match="read-only"):
         request.boundaries[0] = 1.0
+
+
+@pytest.mark.parametrize("plain", [False, True], ids=["numba", "python"])
+def test_the_articulators_filter_is_scipys_filtfilt(
+    rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch, plain: bool
+) -> None:
+    if plain:
+        monkeypatch.setattr(smoothing_module, "compiled", lambda loop: loop)
+    for frames, fps, seconds in [(2, 25.0, 0.015), (9, 30.0, 0.1), (250, 25.0, 0.015),
+                                 (700, 60.0, 0.02), (40, 100.0, 0.02)]:  # fmt: skip
+        values = rng.normal(0.0, 100.0, size=(frames, 22))
+        alpha = float(np.exp(-1.0 / (seconds * fps)))
+        pad = min(frames - 1, int(np.ceil(8 * seconds * fps)))
+        want = filtfilt(
+            [(1.0 - alpha) ** 2], [1.0, -2.0 * alpha, alpha**2], values, axis=0,
+            padtype="constant", padlen=pad,
+        )  # fmt: skip
+        np.testing.assert_array_equal(critically_damped(values, fps, seconds), want)
