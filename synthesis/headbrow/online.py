@@ -122,13 +122,15 @@ class OnlineSelection:
         if len(self._back) + 1 == len(self._views):  # the pass is complete: commit the rest
             self._backtrack(int(np.argmin(self._cost)), len(self._back))
             return
+        if self._merged():  # committing is this call's share
+            self._commit_merged()
+            return
         budget = ADVANCE_PAIRS
         while len(self._back) + 1 < len(self._views) and budget > 0:
             looked, complete = self._forward(pairs=budget)
             budget -= looked
             if complete:
                 self._update_root()
-                self._commit_merged()
 
     def _decide_more(self) -> None:
         if self.method == "greedy":
@@ -194,13 +196,14 @@ class OnlineSelection:
         step have merged (the survivors traced back from the newest step), if any."""
         if not self._merged():
             return
-        survivors, step = np.arange(self._cost.size), len(self._back)
-        while survivors.size > 1:
-            survivors = np.unique(self._back[step - 1][survivors])
+        step, survivors = len(self._back), np.arange(self._cost.size)
+        if survivors.size > 1:  # the few distinct survivors one step back, once
+            survivors = np.unique(self._back[step - 1])
+            step -= 1
+        while survivors.min() != survivors.max():  # then one small gather a step
+            survivors = self._back[step - 1][survivors]
             step -= 1
         self._backtrack(int(survivors[0]), step)
-        newest = len(self._back)
-        self._root = None if len(self._decided) > newest else self._trace(len(self._decided))
 
     def _trace(self, step: int) -> np.ndarray:
         """For each candidate of the newest step, its ancestor at ``step``."""
@@ -215,6 +218,8 @@ class OnlineSelection:
         for k in range(step, len(self._decided), -1):
             path.append(int(self._back[k - 1][path[-1]]))
         self._commit(path[::-1])
+        newest = len(self._back)  # the newest candidates' ancestors at the next undecided one
+        self._root = None if len(self._decided) > newest else self._trace(len(self._decided))
 
     def _commit(self, locals_: list[int]) -> None:
         """Decide the next phonemes: candidates ``locals_`` of their classes."""
