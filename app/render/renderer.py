@@ -3,8 +3,9 @@
 The mesh's static attributes (colours, skinning weights, shading parameters) are uploaded once.
 Each frame writes the joint matrices (24 × 16 floats) and, when the FAP values changed, the
 positions and normals of the face; a prepared backdrop (background and cleared depth) is copied
-into the framebuffer, and the batches of :mod:`app.render.batches` are drawn by the three
-passes of ``agent.glsl``.
+into the framebuffer (only the given clip of it, for a target that kept its last frame), and the
+batches of :mod:`app.render.batches` are drawn by the variants of ``agent.glsl``: one per pass
+(skin, eye, plain) and sidedness.
 """
 
 from __future__ import annotations
