@@ -171,28 +171,33 @@ def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of
 
 
 def forward_steps(
-    tables: Sequence[JoinTable], targets: Sequence[np.ndarray], cost: np.ndarray, weight: float
+    tables: Sequence[JoinTable],
+    targets: Sequence[np.ndarray],
+    cost: np.ndarray,
+    weight: float,
+    out: np.ndarray | None = None,
 ) -> tuple[list[np.ndarray], np.ndarray]:
     """Successive whole Viterbi steps, from the path costs ``cost`` of the phoneme before the
     first table: the best predecessors of every step and the path costs after the last.
 
     The offline pass: one compiled call a step and nothing else between them (a live stream
-    spreads its steps with :func:`fill_predecessors` instead).
+    spreads its steps with :func:`fill_predecessors` instead). With ``out`` [shape=(steps,
+    ≥ N_current)], step i's predecessors are written into the start of row i (and returned
+    as views of it).
     """
     backs: list[np.ndarray] = []
-    if weight == 0.0:
-        for table, target in zip(tables, targets, strict=True):
-            best, cost = best_predecessors(table, cost, weight, target)
-            backs.append(best)
-        return backs, cost
     loop, weight = compiled(step_loop), float(weight)
     cost = np.asarray(cost, np.float64)
-    for table, target in zip(tables, targets, strict=True):
+    for i, (table, target) in enumerate(zip(tables, targets, strict=True)):
         rows = table.head_order.shape[0]
-        best, value = np.empty(rows, dtype=np.int64), np.empty(rows)
-        loop(table.arrays, cost, weight, target, best, value, 0, NO_LIMIT)
+        best = np.empty(rows, dtype=np.int64) if out is None else out[i, :rows]
+        if weight == 0.0:
+            best[:], cost = best_predecessors(table, cost, weight, target)
+        else:
+            value = np.empty(rows)
+            loop(table.arrays, cost, weight, target, best, value, 0, NO_LIMIT)
+            cost = value
         backs.append(best)
-        cost = value
     return backs, cost
 
 

@@ -16,10 +16,12 @@ from typing import Final
 
 import numpy as np
 
+from synthesis.compiled import compiled
 from synthesis.errors import SynthesisError
 from synthesis.headbrow.costs import check_gamma
 from synthesis.headbrow.joins import best_predecessors, fill_predecessors, forward_steps
 from synthesis.headbrow.library import SegmentLibrary
+from synthesis.headbrow.merges import merge_loop, trace_loop
 from synthesis.headbrow.select import DEFAULT_GAMMA, greedy_choice, weighted_duration_costs
 from synthesis.model import LaughRequest
 
@@ -62,6 +64,10 @@ class OnlineSelection:
         self._chosen = np.array([v.indices[0] for v in self._views], dtype=np.int64)
         """Library index per phoneme: decided ones, then each class's first segment."""
         self._back: list[np.ndarray] = []
+        """Per forward step k, the best predecessor of each candidate of phoneme k."""
+        self._sizes = np.array([v.indices.size for v in self._views], dtype=np.int64)
+        self._backs = np.empty((len(self._views), int(self._sizes.max())), dtype=np.int64)
+        """The live steps' rows of :attr:`_back`, as one array for the compiled walks."""
         self._root: np.ndarray | None = None
         """For each candidate of the newest forward step, the candidate of the first undecided
         phoneme it descends from (None: to be traced again)."""
@@ -107,6 +113,7 @@ class OnlineSelection:
             self._targets[first:],
             self._cost,
             1.0 - self._gamma,
+            out=self._backs[first - 1 :],
         )
         self._back.extend(backs)
         self.forward_steps += len(backs)
@@ -158,10 +165,11 @@ class OnlineSelection:
         weight = 1.0 - self._gamma
         n = table.shape[0]
         if weight == 0.0:
-            best, self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
+            best = self._backs[k - 1, :n]
+            best[:], self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
             return n, self._complete(best)
         if self._partial is None:
-            self._partial = (np.empty(n, dtype=np.int64), np.empty(n), 0)
+            self._partial = (self._backs[k - 1, :n], np.empty(n), 0)
         best, value, start = self._partial
         stop, looked = fill_predecessors(
             table, self._cost, weight, self._targets[k], best, value, start=start, budget=pairs
@@ -196,20 +204,16 @@ class OnlineSelection:
         step have merged (the survivors traced back from the newest step), if any."""
         if not self._merged():
             return
-        step, survivors = len(self._back), np.arange(self._cost.size)
-        if survivors.size > 1:  # the few distinct survivors one step back, once
-            survivors = np.unique(self._back[step - 1])
-            step -= 1
-        while survivors.min() != survivors.max():  # then one small gather a step
-            survivors = self._back[step - 1][survivors]
-            step -= 1
-        self._backtrack(int(survivors[0]), step)
+        local, step = compiled(merge_loop)(
+            self._backs, self._sizes, len(self._back), len(self._decided)
+        )
+        self._backtrack(local, step)
 
     def _trace(self, step: int) -> np.ndarray:
         """For each candidate of the newest step, its ancestor at ``step``."""
-        ancestors = np.arange(self._cost.size)
-        for k in range(len(self._back), step, -1):
-            ancestors = self._back[k - 1][ancestors]
+        newest = len(self._back)
+        ancestors = np.empty(self._sizes[newest], dtype=np.int64)
+        compiled(trace_loop)(self._backs, newest, step, ancestors)
         return ancestors
 
     def _backtrack(self, local: int, step: int) -> None:

@@ -197,3 +197,30 @@ def test_the_articulators_filter_is_scipys_filtfilt(
             padtype="constant", padlen=pad,
         )  # fmt: skip
         np.testing.assert_array_equal(critically_damped(values, fps, seconds), want)
+
+
+def test_survivor_walks_agree_with_following_every_path(rng: np.random.Generator) -> None:
+    from synthesis.compiled import compiled
+    from synthesis.headbrow.merges import merge_loop, trace_loop
+
+    for _ in range(200):
+        sizes = rng.integers(1, 6, size=int(rng.integers(2, 9)))
+        backs = np.zeros((sizes.size, sizes.max()), dtype=np.int64)
+        for k in range(1, sizes.size):  # few predecessors: paths often merge
+            backs[k - 1, : sizes[k]] = rng.integers(0, min(2, sizes[k - 1]), size=sizes[k])
+        newest, first = sizes.size - 1, int(rng.integers(0, sizes.size))
+        paths = []  # every newest candidate's whole path, followed one step at a time
+        for i in range(sizes[newest]):
+            path = [i]
+            for k in range(newest, 0, -1):
+                path.append(int(backs[k - 1, path[-1]]))
+            paths.append(path[::-1])
+        merged = [s for s in range(first, newest + 1) if len({p[s] for p in paths}) == 1]
+        want = (paths[0][max(merged)], max(merged)) if merged else (-1, -1)
+        for loop in (merge_loop, compiled(merge_loop)):
+            assert tuple(loop(backs, sizes, newest, first)) == want
+        step = int(rng.integers(0, newest + 1))
+        for loop in (trace_loop, compiled(trace_loop)):
+            out = np.empty(sizes[newest], dtype=np.int64)
+            loop(backs, newest, step, out)
+            assert out.tolist() == [p[step] for p in paths]
