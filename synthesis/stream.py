@@ -151,7 +151,7 @@ class LaughStream:
         values += [np.zeros((self.n_frames, len(names))) for names in layers[2:4]]
         values += [duchenne_face(self.request, self.times, activation_), laughing]
         if idle:
-            motion = IdleMotion(options.seed, amplitude=IDLE_AMPLITUDE)
+            motion = _idle_motion(options.seed)
             layers.append(motion.channels)
             values.append(motion.sample(self.times))
         self._layout = _layout_of(tuple(tuple(names) for names in layers))
@@ -265,3 +265,10 @@ def _layout_of(layers: tuple[tuple[str, ...], ...]) -> ChannelLayout:
     """The layout of a stream's layers, made once per set of layers (there are two: with and
     without idle motion) rather than for every laugh."""
     return ChannelLayout.of(list(layers))
+
+
+@functools.lru_cache(maxsize=16)
+def _idle_motion(seed: int) -> IdleMotion:
+    """The idle motion of ``seed``, made once: its blink times are drawn on first use and kept,
+    so later laughs of the same seed do not draw them again (the same values either way)."""
+    return IdleMotion(seed, amplitude=IDLE_AMPLITUDE)
