@@ -3,8 +3,8 @@
 The recipe of imgui-bundle's own glfw backend (glfw is imported before imgui_bundle): ImGui
 takes the window's input callbacks, and each frame is drawn after the agent, before the swap,
 by :class:`~app.desktop.imgui_gl.ScreensRenderer`. A frame's screens are finished
-(:meth:`Gui.prepare`) before the agent is drawn: when they differ from the last frame's, the
-window redraws all of itself; otherwise only its damage, the screens included.
+(:meth:`Gui.prepare`) before the agent is drawn: where they differ from the last frame's the
+window redraws too; the frame redraws its damage, the screens included.
 """
 
 from __future__ import annotations
@@ -69,12 +69,11 @@ class Gui:
 
     def prepare(self) -> None:
         """Finish this frame's screens (after the last ImGui call, before the agent is drawn);
-        ask the window for a whole frame when they changed."""
+        ask the window to redraw where they changed."""
         from imgui_bundle import imgui
 
         imgui.render()
-        if self.renderer.changed(imgui.get_draw_data()):
-            self.window.redraw_all()
+        self.window.redraw(self.renderer.changes(imgui.get_draw_data()))
         self._prepared = True
 
     def render(self) -> None:

@@ -55,6 +55,27 @@ class PixelRect:
             max(self.y1, other.y1),
         )
 
+    def minus(self, other: PixelRect) -> tuple[PixelRect, ...]:
+        """This rectangle's pixels outside ``other``, as up to four disjoint rectangles."""
+        cut = self.intersect(other)
+        if cut.empty:
+            return () if self.empty else (self,)
+        pieces = (
+            PixelRect(self.x0, self.y0, self.x1, cut.y0),
+            PixelRect(self.x0, cut.y1, self.x1, self.y1),
+            PixelRect(self.x0, cut.y0, cut.x0, cut.y1),
+            PixelRect(cut.x1, cut.y0, self.x1, cut.y1),
+        )
+        return tuple(piece for piece in pieces if not piece.empty)
+
+    def intersect(self, other: PixelRect) -> PixelRect:
+        return PixelRect(
+            max(self.x0, other.x0),
+            max(self.y0, other.y0),
+            min(self.x1, other.x1),
+            min(self.y1, other.y1),
+        )
+
     @staticmethod
     def of_viewport(viewport: tuple[int, int, int, int]) -> PixelRect:
         x, y, width, height = viewport
@@ -143,9 +164,4 @@ class AgentBounds:
             int(np.ceil(x + (right + 1.0) * 0.5 * width)) + PAD,
             int(np.ceil(y + (top + 1.0) * 0.5 * height)) + PAD,
         )
-        return PixelRect(
-            max(found.x0, whole.x0),
-            max(found.y0, whole.y0),
-            min(found.x1, whole.x1),
-            min(found.y1, whole.y1),
-        )
+        return found.intersect(whole)

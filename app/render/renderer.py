@@ -251,7 +251,7 @@ class Renderer:
             _set(program, "camera_position", camera.eye)
         for (pass_, _), program in self.programs.items():
             if pass_ == "skin":
-                _uniform(program, "crinkle").value = crinkle
+                _set(program, "crinkle", crinkle)
 
     def draw(
         self,

@@ -324,6 +324,16 @@ class ScaledScene:
         ctx.viewport = (0, 0, width, height)
         ctx.scissor = None
 
+    def draw_background(self, size: tuple[int, int], clip: PixelRect) -> None:
+        """The background alone into the window's ``clip`` (where only the screens changed)."""
+        ctx = self.ctx
+        ctx.screen.use()
+        ctx.viewport = (0, 0, *size)
+        ctx.scissor = clip.scissor
+        ctx.disable(moderngl.DEPTH_TEST)
+        self._background_vao.render(moderngl.TRIANGLE_STRIP, vertices=2 * (BACKGROUND_ROWS + 1))
+        ctx.scissor = None
+
     def _picture(self, size: tuple[int, int]) -> tuple[moderngl.Framebuffer, moderngl.Texture]:
         """The offscreen picture of ``size``, made once (a resized window drops the old ones)."""
         found = self._pictures.get(size)

@@ -5,8 +5,8 @@ agent is drawn at the internal resolution its :class:`~app.render.scaled.ScaleCo
 from the frame times on that clock (or at a fixed ``render_scale``) and upscaled to the window.
 Where the display can show a part of the back buffer (:mod:`app.render.present`), a frame
 redraws and shows only :attr:`Window.damage`: the agent's rectangles of this frame and the last
-(:mod:`app.render.damage`), or the whole window after a resize, an expose or
-:meth:`Window.redraw_all`.
+(:mod:`app.render.damage`) and what :meth:`Window.redraw` adds, or the whole window after a
+resize, an expose or :meth:`Window.redraw_all`.
 """
 
 from __future__ import annotations
@@ -70,10 +70,11 @@ class Window:
         self.ctx = moderngl.create_context()
         self.partial = SubBufferCopy.find(self.handle, vsync=options.vsync)
         """Shows a rectangle of the back buffer, keeping it (None: frames are whole, swapped)."""
-        self.damage = PixelRect(0, 0, width, height)
-        """What this frame redraws and shows."""
+        self.damage: tuple[PixelRect, ...] = (PixelRect(0, 0, width, height),)
+        """What this frame redraws and shows: disjoint rectangles, the agent's first."""
         self._whole = True  # the next frame must be whole
         self._reached = PixelRect(0, 0, 0, 0)  # the agent's rectangle in the last frame
+        self._extra = PixelRect(0, 0, 0, 0)  # more to redraw in the next frame
         self._size = (width, height)
         self.renderer = Renderer(self.ctx, model)
         self.scene = ScaledScene(self.ctx, self.renderer)
@@ -104,8 +105,13 @@ class Window:
         self.draw_pose(track.at(seconds), camera, seconds)
 
     def redraw_all(self) -> None:
-        """Draw and show the whole of the next frame (what is drawn over the agent changed)."""
+        """Draw and show the whole of the next frame."""
         self._whole = True
+
+    def redraw(self, rect: PixelRect) -> None:
+        """Draw and show ``rect`` too in the next frame (what is drawn over the agent changed
+        there)."""
+        self._extra = self._extra.union(rect)
 
     def draw_pose(self, pose: Pose, camera: Camera, now: float) -> None:
         """Draw the agent in ``pose`` filling the window; ``now`` (the loop's clock, s) times
@@ -116,20 +122,27 @@ class Window:
         if size != self._size or self.partial is None:
             self._whole, self._size = True, size
         reached = self.scene.reach(pose, camera, size, scale)
-        self.damage = whole if self._whole else reached.union(self._reached)
+        agent = reached.union(self._reached).intersect(whole)
         self._reached = reached
-        clip = None if self.damage == whole else self.damage
-        self.scene.draw(pose, camera, size, scale, clip=clip)
+        if self._whole:
+            self.damage = (whole,)
+            self.scene.draw(pose, camera, size, scale)
+            return
+        self.damage = (agent, *self._extra.intersect(whole).minus(agent))
+        self.scene.draw(pose, camera, size, scale, clip=agent)
+        for piece in self.damage[1:]:  # changed screens beside the agent: their background
+            self.scene.draw_background(size, piece)
 
     def swap(self) -> None:
         """Show the frame: the damage where the display can, else a swap."""
         import glfw
 
         if self.partial is not None:
-            self.partial(self.damage)
+            for rect in self.damage:
+                self.partial(rect)
         else:
             glfw.swap_buffers(self.handle)
-        self._whole = False
+        self._whole, self._extra = False, PixelRect(0, 0, 0, 0)
         glfw.poll_events()
 
     def screenshot(self) -> np.ndarray:

@@ -89,3 +89,14 @@ def test_pixel_rect_union_and_empty() -> None:
     assert a.union(empty) == a
     assert empty.union(b) == b
     assert a.scissor == (10, 20, 20, 20)
+
+
+def test_pixel_rect_minus_leaves_disjoint_pieces() -> None:
+    outer, hole = PixelRect(0, 0, 10, 8), PixelRect(3, 2, 6, 5)
+    pieces = outer.minus(hole)
+    assert sum(piece.area for piece in pieces) == outer.area - hole.area
+    for i, piece in enumerate(pieces):
+        assert piece.intersect(hole).empty
+        assert all(piece.intersect(other).empty for other in pieces[i + 1 :])
+    assert outer.minus(PixelRect(20, 20, 30, 30)) == (outer,)
+    assert hole.minus(outer) == ()
