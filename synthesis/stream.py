@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from synthesis.body import BodyController
+from synthesis.body.controller import BODY_CHANNELS
 from synthesis.body.laughing import LAUGHING_BODY_CHANNELS, PD_DISPLAY_GAIN, laughing_body
 from synthesis.bundle import LaughModel
 from synthesis.errors import SynthesisError
@@ -159,11 +160,17 @@ class LaughStream:
         # Every layer but head/brows and the body they drive, combined for the whole laugh
         # now; those two are added to these rows as their segments are chosen.
         self._rows = self._layout.apply(values)
+        self._final = (-1, 0)
+        """Phonemes decided and frames final when last counted."""
+        self._body_values = np.empty((self.n_frames, len(BODY_CHANNELS)))
+        self._body_ready = 0
+        """Frames whose body values are made (they follow the sampled head pitch)."""
         self._ready = 0
         """Rows of :attr:`_rows` complete (head/brows and body added)."""
         self._next = 0
         if selection == "greedy":  # every choice made: nothing of the laugh waits on its playing
             self._sample(self.n_frames)
+            self._follow_with_body()
             self._add_head_brow_and_body()
 
     @property
@@ -194,6 +201,7 @@ class LaughStream:
         self._next = stop
         if self._ready < stop:  # rows needed now: choose, sample and complete them
             self._sample_head_brow(stop - 1)
+            self._follow_with_body()
             self._add_head_brow_and_body()
         else:
             for _ in range(stop - first):
@@ -202,28 +210,34 @@ class LaughStream:
 
     def _work_ahead(self) -> None:
         """One bounded piece of work ahead of need, as much as a live frame allows: sample the
-        head/brow frames that have become final, else add them and the body they drive to
-        their rows, else a share of the forward pass."""
+        head/brow frames that have become final, else run the body's controllers on them,
+        else add both to their rows, else a share of the forward pass."""
         if self._ready == self.n_frames:
             return
         final = self._final_frames()
         if final > self._head_brow_ready:
             self._sample(final)
-        elif self._head_brow_ready > self._ready:
+        elif self._head_brow_ready > self._body_ready:
+            self._follow_with_body()
+        elif self._body_ready > self._ready:
             self._add_head_brow_and_body()
         else:
             self.selection.advance()
 
+    def _follow_with_body(self) -> None:
+        """The body's PD controllers over the sampled head/brow frames not yet followed."""
+        rows = slice(self._body_ready, self._head_brow_ready)
+        shown_pitch = self._head_brow[rows, self._pitch] + self._head_lift[rows]
+        self._body_values[rows] = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
+        self._body_ready = self._head_brow_ready
+
     def _add_head_brow_and_body(self) -> None:
-        """Add the sampled head/brow frames and the body following them to their rows."""
-        rows = slice(self._ready, self._head_brow_ready)
-        head_brow = self._head_brow[rows]
-        shown_pitch = head_brow[:, self._pitch] + self._head_lift[rows]
-        body = self._body.steps(PD_DISPLAY_GAIN * shown_pitch)
+        """Add the head/brow frames and the body following them to their rows."""
+        rows = slice(self._ready, self._body_ready)
         block = self._rows[rows]
-        self._layout.add(block, HEAD_BROW_LAYER, head_brow)
-        self._layout.add(block, BODY_LAYER, body)
-        self._ready = self._head_brow_ready
+        self._layout.add(block, HEAD_BROW_LAYER, self._head_brow[rows])
+        self._layout.add(block, BODY_LAYER, self._body_values[rows])
+        self._ready = self._body_ready
 
     def frames_until(self, t: float) -> np.ndarray:
         """All frames due by time ``t`` (s) not yet emitted [shape=(n, len(names))]."""
@@ -248,11 +262,16 @@ class LaughStream:
     def _final_frames(self) -> int:
         """How many frames are final: a frame at t is once every phoneme starting before
         t + smoothing_s / 2 has its segment (later joins cannot reach it)."""
-        decided, bounds = self.selection.n_decided, self.request.boundaries
-        if decided == len(bounds) - 1:
-            return self.n_frames
-        safe = bounds[decided] - DEFAULT_SMOOTHING_S / 2.0
-        return int(np.searchsorted(self.times, safe, side="left"))
+        decided = self.selection.n_decided
+        if decided != self._final[0]:  # changes only with the choices
+            bounds = self.request.boundaries
+            if decided == len(bounds) - 1:
+                final = self.n_frames
+            else:
+                safe = bounds[decided] - DEFAULT_SMOOTHING_S / 2.0
+                final = int(np.searchsorted(self.times, safe, side="left"))
+            self._final = (decided, final)
+        return self._final[1]
 
     def _sample(self, stop: int) -> None:
         frames = slice(self._head_brow_ready, stop)

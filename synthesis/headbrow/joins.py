@@ -163,11 +163,11 @@ def fill_predecessors(  # noqa: PLR0917 (the arrays of one step, in the order of
     that brings the pairs looked at to ``budget`` (None: no limit), so a live stream can
     spread one step over frames. Returns the first candidate not done (N_current: all) and
     the pairs looked at."""
-    limit = NO_LIMIT if budget is None else int(budget)
+    limit = NO_LIMIT if budget is None else budget
     stop, looked = compiled(step_loop)(
-        table.arrays, np.asarray(cost, np.float64), float(weight), target, best, value, start, limit
+        table.arrays, np.asarray(cost, np.float64), weight, target, best, value, start, limit
     )
-    return int(stop), int(looked)
+    return stop, looked
 
 
 def forward_steps(

@@ -69,6 +69,8 @@ class OnlineSelection:
         self._backs = np.empty((len(self._views), int(self._sizes.max())), dtype=np.int64)
         """The live steps' rows of :attr:`_back`, as one array for the compiled walks."""
         self._root: np.ndarray | None = None
+        self._root_merged = False
+        """Whether :attr:`_root` holds one candidate only (kept as it changes)."""
         """For each candidate of the newest forward step, the candidate of the first undecided
         phoneme it descends from (None: to be traced again)."""
         self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
@@ -190,14 +192,18 @@ class OnlineSelection:
         undecided phoneme forward (one gather), or trace it anew."""
         newest, first = len(self._back), len(self._decided)
         if self._root is None or first == newest:
-            self._root = self._trace(first)
+            self._set_root(self._trace(first))
         else:
-            self._root = self._root[self._back[-1]]
+            self._set_root(self._root[self._back[-1]])
 
     def _merged(self) -> bool:
         """Whether every survivor path of the newest step runs through one candidate of the
         first undecided phoneme: then no later phoneme can change its choice."""
-        return self._root is not None and bool(self._root.min() == self._root.max())
+        return self._root_merged
+
+    def _set_root(self, root: np.ndarray | None) -> None:
+        self._root = root
+        self._root_merged = root is not None and bool(root.min() == root.max())
 
     def _commit_merged(self) -> None:
         """Commit every phoneme up to the latest step where the survivor paths of the newest
@@ -223,7 +229,7 @@ class OnlineSelection:
             path.append(int(self._back[k - 1][path[-1]]))
         self._commit(path[::-1])
         newest = len(self._back)  # the newest candidates' ancestors at the next undecided one
-        self._root = None if len(self._decided) > newest else self._trace(len(self._decided))
+        self._set_root(None if len(self._decided) > newest else self._trace(len(self._decided)))
 
     def _commit(self, locals_: list[int]) -> None:
         """Decide the next phonemes: candidates ``locals_`` of their classes."""
