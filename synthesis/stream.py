@@ -17,9 +17,11 @@ of time, all cheap) — and then computes frames as the laugh's time advances:
 and over them what the corpus cannot hold (:mod:`synthesis.layers`, the Duchenne display, its
 mouth following the lips of those frames; :mod:`synthesis.body.laughing`, the laughing body,
 whose head lift the PD controllers follow too); then the layers are combined by one
-:class:`~synthesis.layers.ChannelLayout`. With the greedy choice (the live default) every
-choice is made when the laugh is prepared, so steps 1–3 run then for the whole laugh, in one
-pass, and a live frame is a copy of its row. The offline :func:`synthesis.realize.realize` is
+:class:`~synthesis.layers.ChannelLayout`. Every layer but head/brows and body is combined for
+the whole laugh when it is prepared; those two are added to the rows as their segments become
+final, a frame with nothing due doing one bounded piece of that work ahead. With the greedy
+choice (the live default) every choice is made when the laugh is prepared, so steps 2–3 run
+then too, and a live frame is a copy of its row. The offline :func:`synthesis.realize.realize` is
 this stream asked for all its frames at once, so a live agent and an exported file show the same
 laugh by construction.
 """
@@ -36,7 +38,7 @@ from synthesis.body.controller import BODY_CHANNELS
 from synthesis.body.laughing import LAUGHING_BODY_CHANNELS, PD_DISPLAY_GAIN, laughing_body
 from synthesis.bundle import LaughModel
 from synthesis.errors import SynthesisError
-from synthesis.faps import LIP_JAW_CHANNELS, body_channels
+from synthesis.faps import LIP_JAW_CHANNELS
 from synthesis.headbrow.library import HEAD_BROW_CHANNELS
 from synthesis.headbrow.online import OnlineSelection
 from synthesis.headbrow.synthesize import DEFAULT_SMOOTHING_S, HeadBrowSampler
@@ -125,12 +127,12 @@ class LaughStream:
         self.fps = options.fps
         self.n_frames = round(self.request.duration * self.fps)
         self.times = np.arange(self.n_frames) / self.fps
-        self._lips = model.lipjaw.inputs(self.request, self.times, seed=options.seed)
+        inputs = model.lipjaw.inputs(self.request, self.times, seed=options.seed)
         if smoother == "boundary":
-            window = self._lips.window(slice(0, self.n_frames))
+            window = inputs.window(slice(0, self.n_frames))
             lips = model.lipjaw.means(window.theta, window.frames)
         else:  # a whole-laugh trajectory
-            lips = model.lipjaw.trajectory(self._lips, fps=self.fps, smoother=smoother)
+            lips = model.lipjaw.trajectory(inputs, fps=self.fps, smoother=smoother)
         self.selection = OnlineSelection(model.headbrow, self.request, method=selection)
         if selection == "greedy":
             # Greedy choices need only the past: make them all now (microseconds each).
@@ -142,7 +144,7 @@ class LaughStream:
         self._body = BodyController(
             fps=self.fps, gains=model.body, seed=options.seed, frames=self.n_frames
         )
-        layers = [LIP_JAW_CHANNELS, MOUTH_CHANNELS, HEAD_BROW_CHANNELS, body_channels()]
+        layers = [LIP_JAW_CHANNELS, MOUTH_CHANNELS, HEAD_BROW_CHANNELS, BODY_CHANNELS]
         layers += [DUCHENNE_CHANNELS, LAUGHING_BODY_CHANNELS]
         activation_ = activation(self.request, self.times)
         laughing = laughing_body(self.request, self.times)
@@ -170,8 +172,7 @@ class LaughStream:
         self._next = 0
         if selection == "greedy":  # every choice made: nothing of the laugh waits on its playing
             self._sample(self.n_frames)
-            self._follow_with_body()
-            self._add_head_brow_and_body()
+            self._complete_sampled()
 
     @property
     def layout(self) -> ChannelLayout:
@@ -201,8 +202,7 @@ class LaughStream:
         self._next = stop
         if self._ready < stop:  # rows needed now: choose, sample and complete them
             self._sample_head_brow(stop - 1)
-            self._follow_with_body()
-            self._add_head_brow_and_body()
+            self._complete_sampled()
         else:
             for _ in range(stop - first):
                 self._work_ahead()
@@ -223,6 +223,11 @@ class LaughStream:
             self._add_head_brow_and_body()
         else:
             self.selection.advance()
+
+    def _complete_sampled(self) -> None:
+        """Complete the rows of every sampled head/brow frame now."""
+        self._follow_with_body()
+        self._add_head_brow_and_body()
 
     def _follow_with_body(self) -> None:
         """The body's PD controllers over the sampled head/brow frames not yet followed."""

@@ -4,8 +4,9 @@ The continuity cost (eq. 8) of a join depends only on the two segments, never on
 so for each pair of pseudo-phoneme classes (previous, current) a :class:`JoinTable` holds, made
 once per library and pair on first use, every ``C_cont(last_i, first_j)`` with, for each
 current candidate ``j``, the previous candidates in ascending order of that cost. The first
-:data:`HEAD` of every row are stored together, apart from the rest: most walks end there, so
-a step reads one small block of memory instead of the start of every long row.
+:data:`HEAD` of every row are stored together, apart from the rest: they are summed without a
+branch, and most candidates need nothing more, so a step reads one small block of memory
+instead of the start of every long row.
 
 A Viterbi step (:func:`best_predecessors`) is then additions and minima only. For candidate
 ``j`` it needs ``min_i c_i + w C_cont(i, j)`` (``w = 1 − γ``); walking ``j``'s predecessors from
@@ -13,7 +14,8 @@ the cheapest join, every predecessor not yet seen costs at least ``min_i c_i + w
 current one, so the walk stops as soon as that bound exceeds the best sum found. The result is
 the dense minimum over all pairs, the same value (the same additions) and the same index
 (equal sums: the lower index, as ``np.argmin``), after looking at a few dozen pairs per
-candidate instead of all of them (25 on average on the default library, of 420).
+candidate instead of all of them (34 on average on the default library's silence →
+fricative steps, of 719).
 
 The walk is a loop, compiled by numba on first use (and cached on disk), as librosa does for
 its own loops; :func:`step_loop` is the same loop uncompiled, for tests.

@@ -63,16 +63,15 @@ class OnlineSelection:
         self._decided: list[int] = []
         self._chosen = np.array([v.indices[0] for v in self._views], dtype=np.int64)
         """Library index per phoneme: decided ones, then each class's first segment."""
-        self._back: list[np.ndarray] = []
-        """Per forward step k, the best predecessor of each candidate of phoneme k."""
         self._sizes = np.array([v.indices.size for v in self._views], dtype=np.int64)
         self._backs = np.empty((len(self._views), int(self._sizes.max())), dtype=np.int64)
-        """The live steps' rows of :attr:`_back`, as one array for the compiled walks."""
+        """Row k − 1: the best predecessor of each candidate of phoneme k (its first
+        ``_sizes[k]`` entries), for the :attr:`forward_steps` steps done."""
         self._root: np.ndarray | None = None
-        self._root_merged = False
-        """Whether :attr:`_root` holds one candidate only (kept as it changes)."""
         """For each candidate of the newest forward step, the candidate of the first undecided
         phoneme it descends from (None: to be traced again)."""
+        self._root_merged = False
+        """Whether :attr:`_root` holds one candidate only (kept as it changes)."""
         self._targets = weighted_duration_costs(self._views, self._durations, self._gamma)
         self._partial: tuple[np.ndarray, np.ndarray, int] | None = None
         """The step being computed over several :meth:`advance` calls: best, value, rows done."""
@@ -108,7 +107,7 @@ class OnlineSelection:
             return
         if self._partial is not None:  # finish the step in progress
             self._forward()
-        first = len(self._back) + 1
+        first = self.forward_steps + 1
         labels, tables = self._labels, self._library.joins
         backs, self._cost = forward_steps(
             [tables(labels[k - 1], labels[k]) for k in range(first, len(labels))],
@@ -117,10 +116,9 @@ class OnlineSelection:
             1.0 - self._gamma,
             out=self._backs[first - 1 :],
         )
-        self._back.extend(backs)
         self.forward_steps += len(backs)
         if len(self._decided) < len(self._views):
-            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+            self._backtrack(int(np.argmin(self._cost)), self.forward_steps)
 
     def advance(self) -> None:
         """Do a bounded share of work ahead of need: about :data:`ADVANCE_PAIRS` pairs of the
@@ -128,14 +126,14 @@ class OnlineSelection:
         the forward pass is spread over the laugh instead of run in bursts)."""
         if self.method != "viterbi" or len(self._decided) == len(self._views):
             return
-        if len(self._back) + 1 == len(self._views):  # the pass is complete: commit the rest
-            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+        if self.forward_steps + 1 == len(self._views):  # the pass is complete: commit the rest
+            self._backtrack(int(np.argmin(self._cost)), self.forward_steps)
             return
         if self._merged():  # committing is this call's share
             self._commit_merged()
             return
         budget = ADVANCE_PAIRS
-        while len(self._back) + 1 < len(self._views) and budget > 0:
+        while self.forward_steps + 1 < len(self._views) and budget > 0:
             looked, complete = self._forward(pairs=budget)
             budget -= looked
             if complete:
@@ -145,8 +143,8 @@ class OnlineSelection:
         if self.method == "greedy":
             self._commit([self._greedy_next()])
             return
-        if len(self._back) + 1 == len(self._views):  # the forward pass is complete
-            self._backtrack(int(np.argmin(self._cost)), len(self._back))
+        if self.forward_steps + 1 == len(self._views):  # the forward pass is complete
+            self._backtrack(int(np.argmin(self._cost)), self.forward_steps)
         else:
             self._forward()
             self._update_root()
@@ -162,14 +160,15 @@ class OnlineSelection:
 
         Returns the pairs looked at and whether the step is complete.
         """
-        k = len(self._back) + 1
+        k = self.forward_steps + 1
         table = self._library.joins(self._labels[k - 1], self._labels[k])
         weight = 1.0 - self._gamma
         n = table.shape[0]
         if weight == 0.0:
-            best = self._backs[k - 1, :n]
-            best[:], self._cost = best_predecessors(table, self._cost, weight, self._targets[k])
-            return n, self._complete(best)
+            self._backs[k - 1, :n], self._cost = best_predecessors(
+                table, self._cost, weight, self._targets[k]
+            )
+            return n, self._complete()
         if self._partial is None:
             self._partial = (self._backs[k - 1, :n], np.empty(n), 0)
         best, value, start = self._partial
@@ -180,21 +179,20 @@ class OnlineSelection:
             self._partial = (best, value, stop)
             return looked, False
         self._partial, self._cost = None, value
-        return looked, self._complete(best)
+        return looked, self._complete()
 
-    def _complete(self, best: np.ndarray) -> bool:
-        self._back.append(best)
+    def _complete(self) -> bool:
         self.forward_steps += 1
         return True
 
     def _update_root(self) -> None:
         """After a completed step, carry each newest candidate's ancestor at the first
         undecided phoneme forward (one gather), or trace it anew."""
-        newest, first = len(self._back), len(self._decided)
+        newest, first = self.forward_steps, len(self._decided)
         if self._root is None or first == newest:
             self._set_root(self._trace(first))
         else:
-            self._set_root(self._root[self._back[-1]])
+            self._set_root(self._root[self._backs[newest - 1, : self._sizes[newest]]])
 
     def _merged(self) -> bool:
         """Whether every survivor path of the newest step runs through one candidate of the
@@ -211,13 +209,13 @@ class OnlineSelection:
         if not self._merged():
             return
         local, step = compiled(merge_loop)(
-            self._backs, self._sizes, len(self._back), len(self._decided)
+            self._backs, self._sizes, self.forward_steps, len(self._decided)
         )
         self._backtrack(local, step)
 
     def _trace(self, step: int) -> np.ndarray:
         """For each candidate of the newest step, its ancestor at ``step``."""
-        newest = len(self._back)
+        newest = self.forward_steps
         ancestors = np.empty(self._sizes[newest], dtype=np.int64)
         compiled(trace_loop)(self._backs, newest, step, ancestors)
         return ancestors
@@ -226,9 +224,9 @@ class OnlineSelection:
         """Commit ``local`` at ``step`` and its ancestors down to the first undecided step."""
         path = [local]
         for k in range(step, len(self._decided), -1):
-            path.append(int(self._back[k - 1][path[-1]]))
+            path.append(int(self._backs[k - 1, path[-1]]))
         self._commit(path[::-1])
-        newest = len(self._back)  # the newest candidates' ancestors at the next undecided one
+        newest = self.forward_steps  # the newest candidates' ancestors at the next undecided one
         self._set_root(None if len(self._decided) > newest else self._trace(len(self._decided)))
 
     def _commit(self, locals_: list[int]) -> None:

@@ -68,33 +68,30 @@ def smooth_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
 
 
 def segment_loop(  # noqa: PLR0917 (numba compiles positional parameters only)
-    library: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    library: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     indices: np.ndarray,
-    phoneme_durations: np.ndarray,
     intensity: tuple[float, float, float, float, bool],
-    max_stretch: float,
     segments: tuple[np.ndarray, np.ndarray, np.ndarray],
     scale: tuple[np.ndarray, np.ndarray],
     jumps: np.ndarray,
 ) -> None:
     """Per phoneme, what sampling its chosen segment needs, written into the outputs.
 
-    ``library`` is ``(frames, offsets, durations, intensities, intensity_slope)`` of a segment
+    ``library`` is ``(frames, offsets, intensities, intensity_slope)`` of a segment
     library; ``intensity`` is ``(request intensity, offset, lowest gain, highest gain,
-    enabled)``. Fills ``segments`` = ``(start, length, passes)`` and ``scale`` = ``(gains,
-    shifts)`` as :func:`stretch_loop` takes them, and ``jumps`` [shape=(K − 1, 11)], each
-    join's first position of the new segment minus the last of the old one, after scaling.
+    enabled)``. Fills the start and length of ``segments`` = ``(start, length, passes)`` (the
+    passes are given) and ``scale`` = ``(gains, shifts)`` as :func:`stretch_loop` takes them,
+    and ``jumps`` [shape=(K − 1, 11)], each join's first position of the new segment minus the
+    last of the old one, after scaling.
     """
-    frames, offsets, durations, intensities, slope = library
+    frames, offsets, intensities, slope = library
     wanted, offset, lowest, highest, enabled = intensity
-    start, length, passes = segments
+    start, length, _ = segments
     gains, shifts = scale
     for k in range(indices.shape[0]):
         segment = indices[k]
         start[k] = offsets[segment]
         length[k] = offsets[segment + 1] - start[k]
-        count = max(1, math.ceil(phoneme_durations[k] / durations[segment] / max_stretch - 1e-12))
-        passes[k] = count + 1 if count % 2 == 0 else count
         source = intensities[segment]
         gains[k] = (
             min(max((offset + wanted) / (offset + source), lowest), highest) if enabled else 1.0

@@ -147,7 +147,6 @@ class HeadBrowSampler:
         self._arrays = (
             library.frames,
             library.offsets,
-            library.durations,
             library.intensities,
             library.intensity_slope,
         )
@@ -159,7 +158,7 @@ class HeadBrowSampler:
         lowest, highest = INTENSITY_GAIN_RANGE
         self._intensity = (request.intensity, INTENSITY_OFFSET, lowest, highest, apply_intensity)
         k, channels = self._durations.size, len(HEAD_BROW_CHANNELS)
-        self._segments = tuple(np.empty(k, dtype=np.int64) for _ in range(3))
+        self._starts, self._lengths = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
         self._scale = (np.empty(k), np.empty((k, channels)))
         self._jumps = np.empty((max(k - 1, 0), channels))
 
@@ -172,15 +171,16 @@ class HeadBrowSampler:
             )
         if indices.size and (indices.min() < 0 or indices.max() >= self._library.n_segments):
             raise SynthesisError(f"selection refers to segments outside the library ({indices})")
+        counts = passes(self._durations, self._library.durations[indices])
+        segments = (self._starts, self._lengths, counts)
         compiled(segment_loop)(
-            self._arrays, indices, self._durations, self._intensity, MAX_STRETCH,
-            self._segments, self._scale, self._jumps,
-        )  # fmt: skip
+            self._arrays, indices, self._intensity, segments, self._scale, self._jumps
+        )
         times = np.asarray(times, dtype=np.float64)
         values = np.empty((times.size, len(HEAD_BROW_CHANNELS)))
         phoneme = _phoneme_of(self._bounds, times)
         compiled(stretch_loop)(
-            self._arrays[0], self._segments, self._bounds, self._durations, self._scale,
+            self._arrays[0], segments, self._bounds, self._durations, self._scale,
             times, phoneme, values,
         )  # fmt: skip
         if self._window > 0 and indices.size > 1:

@@ -117,14 +117,12 @@ def brute_force_indices(library: SegmentLibrary, request: LaughRequest, gamma: f
     return tuple(int(v.indices[j]) for v, j in zip(views, flat, strict=True))
 
 
-@pytest.mark.parametrize("gamma", [0.5, 0.95, 0.99])
-def test_viterbi_equals_brute_force_on_three_phonemes_of_many_candidates(
-    rng: np.random.Generator, gamma: float
-) -> None:
-    counts = {"silence": 90, "a": 70, "fricative": 60}
+def random_library(
+    rng: np.random.Generator, counts: dict[str, int], lengths: np.ndarray
+) -> SegmentLibrary:
+    """``counts[label]`` random segments per class, of ``lengths`` frames each."""
     labels = [label for label, n in counts.items() for _ in range(n)]
-    lengths = rng.integers(2, 5, size=len(labels))
-    library = SegmentLibrary(
+    return SegmentLibrary(
         frames=rng.normal(size=(int(lengths.sum()), 11)),
         offsets=np.concatenate([[0], np.cumsum(lengths)]),
         durations=rng.uniform(0.04, 0.6, size=len(labels)),
@@ -132,6 +130,14 @@ def test_viterbi_equals_brute_force_on_three_phonemes_of_many_candidates(
         intensities=rng.uniform(size=len(labels)),
         scales=np.ones(11),
     )
+
+
+@pytest.mark.parametrize("gamma", [0.5, 0.95, 0.99])
+def test_viterbi_equals_brute_force_on_three_phonemes_of_many_candidates(
+    rng: np.random.Generator, gamma: float
+) -> None:
+    counts = {"silence": 90, "a": 70, "fricative": 60}
+    library = random_library(rng, counts, rng.integers(2, 5, size=sum(counts.values())))
     for _ in range(15):
         chosen = rng.choice(list(counts), size=3)
         request = LaughRequest(
@@ -171,15 +177,7 @@ def test_online_choices_equal_the_offline_ones_through_a_single_candidate(
     rng: np.random.Generator,
 ) -> None:
     counts = {"silence": 50, "click": 1, "a": 40}  # every path passes the one click
-    labels = [label for label, n in counts.items() for _ in range(n)]
-    library = SegmentLibrary(
-        frames=rng.normal(size=(2 * len(labels), 11)),
-        offsets=np.arange(0, 2 * len(labels) + 1, 2),
-        durations=rng.uniform(0.04, 0.6, size=len(labels)),
-        labels=np.array(labels),
-        intensities=rng.uniform(size=len(labels)),
-        scales=np.ones(11),
-    )
+    library = random_library(rng, counts, np.full(sum(counts.values()), 2))
     for _ in range(10):
         chosen = rng.choice(list(counts), size=12)
         durations = rng.uniform(0.03, 0.7, size=12)
